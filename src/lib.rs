@@ -1,0 +1,15 @@
+//! Nonlinear dynamic model of a double-helical (herringbone) gear pair
+//! (12 degrees of freedom, time-varying mesh stiffness, backlash, transmission error),
+//! with its adaptive integrator and an FMI 2.0 Co-Simulation interface.
+//!
+//! Layers, from the physics out:
+//! - [`model`]: parameters, geometry, mesh, equations of motion. Pure functions, no FFI.
+//! - [`solver`]: the adaptive Runge-Kutta 5(4) integrator with dense output and events.
+//! - [`simulation`]: a model plus its integrator and inputs, advanced to requested times.
+//! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
+//!   [`simulation`].
+
+pub mod fmi2;
+pub mod model;
+pub mod simulation;
+pub mod solver;

@@ -1,0 +1,60 @@
+//! What the model reports (MODEL.md section 7), computed from a state at any time.
+
+/// One helix mesh (index 0 = left, 1 = right).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HelixOutputs {
+    /// Normal mesh force F_i (N).
+    pub force: f64,
+    /// Tangential component F_yi = F_i cos(beta) (N).
+    pub force_y: f64,
+    /// Axial component F_zi = s_i F_i sin(beta) (N).
+    pub force_z: f64,
+    /// Static reference force F_st,i = (T_p / 2) / (r_b cos(beta)) (N).
+    pub static_force: f64,
+    /// Dynamic factor K_v,i = F_i / F_st,i.
+    pub dynamic_factor: f64,
+    /// Normal mesh deflection delta_i (m), before backlash.
+    pub deflection: f64,
+    /// Its time derivative (m/s).
+    pub deflection_rate: f64,
+    /// Dynamic transmission error u_i along the line of action (m).
+    pub dte: f64,
+    /// Mesh stiffness k_i (N/m).
+    pub stiffness: f64,
+    /// 1 drive side, 0 separated, -1 back side.
+    pub contact: i32,
+}
+
+/// Reactions of the supports, k y + c y' (radial) and k z + c z' (axial), per half.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BearingReactions {
+    /// [left, right] radial reactions of the pinion halves (N).
+    pub pinion_fy: [f64; 2],
+    /// [left, right] axial reactions of the pinion halves (N).
+    pub pinion_fz: [f64; 2],
+    pub gear_fy: [f64; 2],
+    pub gear_fz: [f64; 2],
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub time: f64,
+    /// [left, right].
+    pub mesh: [HelixOutputs; 2],
+    /// F_yl + F_yr (N).
+    pub force_y_total: f64,
+    /// F_zl + F_zr, net axial force on the pinion (N).
+    pub force_z_net: f64,
+    /// Mean speed of the two halves (rad/s).
+    pub pinion_speed: f64,
+    pub pinion_angle: f64,
+    pub gear_speed: f64,
+    pub gear_angle: f64,
+    /// The 12 coordinates in MODEL.md section 1 order (m, rad).
+    pub coordinates: [f64; 12],
+    /// Their velocities (m/s, rad/s).
+    pub velocities: [f64; 12],
+    /// Dimensionless p_1..p_12 (MODEL.md section 6).
+    pub p: [f64; 12],
+    pub bearings: BearingReactions,
+}
