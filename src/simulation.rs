@@ -1,7 +1,13 @@
 //! A model with its integrator and its torque inputs: the one object the FMU, the
 //! examples and the tests advance in time. No FMI here.
 
-use crate::model::{Outputs, ParamError, Params, Torques};
+use crate::model::{
+    GearModel, GearSystem, Geometry, Outputs, ParamError, Params, TorqueRamp, Torques, N_STATES,
+};
+use crate::solver::{Event, Integrator, Settings, SolverState};
+
+/// Counters of the integrator since the start.
+pub use crate::solver::Stats;
 
 /// Solver settings exposed to users (FMI parameters `solver.*`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -17,7 +23,28 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions { rtol: 1e-6, h_max: 0.0, max_steps_per_call: 0 }
+        SolverOptions {
+            rtol: 1e-6,
+            h_max: 0.0,
+            max_steps_per_call: 0,
+        }
+    }
+}
+
+impl SolverOptions {
+    /// Checks every option, naming the first that breaks its rule.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |option, message| Err(SimError::Option { option, message });
+        if !(self.rtol > 0.0 && self.rtol <= 0.1) {
+            return bad("rtol", format!("must be in (0, 0.1], got {}", self.rtol));
+        }
+        if !(self.h_max.is_finite() && self.h_max >= 0.0) {
+            return bad(
+                "h_max",
+                format!("must be finite and >= 0 (0: no limit), got {}", self.h_max),
+            );
+        }
+        Ok(())
     }
 }
 
@@ -26,11 +53,17 @@ pub enum SimError {
     /// A parameter breaks a rule; nothing was built.
     Param(ParamError),
     /// A solver option breaks a rule (names it).
-    Option { option: &'static str, message: String },
+    Option {
+        option: &'static str,
+        message: String,
+    },
     /// The initial state could not be computed (singular equilibrium, ...).
     Initial(String),
     /// A non-finite or otherwise unusable input (names it).
-    Input { input: &'static str, message: String },
+    Input {
+        input: &'static str,
+        message: String,
+    },
     /// The integrator could not reach the requested time; the simulation stays at the
     /// last accepted state, at `last_time`.
     Solver { last_time: f64, message: String },
@@ -66,92 +99,281 @@ pub struct ContactEvent {
     pub to: i32,
 }
 
-/// Counters of the integrator since the start.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Stats {
-    pub steps: u64,
-    pub rejected: u64,
-    pub rhs_evals: u64,
-    pub events: u64,
+impl ContactEvent {
+    /// Event k of `GearSystem` is helix k / 2 crossing +b_n (k even) or -b_n (k odd).
+    fn from_solver(e: &Event) -> Self {
+        let helix = e.index / 2;
+        // The contact state on the positive side of the crossed threshold and on its
+        // negative side.
+        let (above, below) = if e.index % 2 == 0 { (1, 0) } else { (0, -1) };
+        let (from, to) = if e.rising {
+            (below, above)
+        } else {
+            (above, below)
+        };
+        ContactEvent {
+            time: e.time,
+            helix,
+            from,
+            to,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    // filled in by the implementation
+    model: GearModel,
+    integrator: Integrator<N_STATES>,
+    inputs: TorqueRamp,
+    /// Fingerprint of the parameters, stored in saved states.
+    params_hash: u64,
 }
+
+/// The smallest step the controller may take, in units of 1 / w_n: a step this short
+/// means the tolerance cannot be met.
+const H_MIN_PER_NATURAL_TIME: f64 = 1e-9;
 
 impl Simulation {
     /// Validates `params` and `options`, builds the model and its initial state
     /// (MODEL.md section 5) at t = `t_start` under the start torques.
     pub fn new(
-        _params: Params,
-        _options: SolverOptions,
-        _torques: Torques,
-        _t_start: f64,
+        params: Params,
+        options: SolverOptions,
+        torques: Torques,
+        t_start: f64,
     ) -> Result<Self, SimError> {
-        todo!()
+        options.validate()?;
+        check_torques(torques, TORQUE_NAMES)?;
+        if !t_start.is_finite() {
+            return Err(SimError::Input {
+                input: "startTime",
+                message: format!("must be finite, got {t_start}"),
+            });
+        }
+        let params_hash = fingerprint(&params);
+        let model = GearModel::new(params).map_err(SimError::Param)?;
+        let y0 = model.initial_state(torques).map_err(SimError::Initial)?;
+        let settings = Settings {
+            rtol: options.rtol,
+            scale: model.state_scales(),
+            h_max: options.h_max,
+            h_min: H_MIN_PER_NATURAL_TIME / model.geometry().w_n,
+            max_steps_per_call: options.max_steps_per_call,
+        };
+        let integrator =
+            Integrator::new(settings, t_start, y0).map_err(|e| SimError::Initial(e.to_string()))?;
+        let inputs = TorqueRamp {
+            t0: t_start,
+            ..TorqueRamp::constant(torques)
+        };
+        Ok(Simulation {
+            model,
+            integrator,
+            inputs,
+            params_hash,
+        })
     }
 
     pub fn time(&self) -> f64 {
-        todo!()
+        self.integrator.time()
     }
 
     pub fn params(&self) -> &Params {
-        todo!()
+        self.model.params()
     }
 
-    pub fn geometry(&self) -> &crate::model::Geometry {
-        todo!()
+    pub fn geometry(&self) -> &Geometry {
+        self.model.geometry()
+    }
+
+    pub fn model(&self) -> &GearModel {
+        &self.model
     }
 
     /// Sets the torques from now on and clears any ramp rates (non-finite: `Input` error,
     /// nothing changes).
-    pub fn set_torques(&mut self, _torques: Torques) -> Result<(), SimError> {
-        todo!()
+    pub fn set_torques(&mut self, torques: Torques) -> Result<(), SimError> {
+        check_torques(torques, TORQUE_NAMES)?;
+        self.inputs = TorqueRamp {
+            t0: self.time(),
+            ..TorqueRamp::constant(torques)
+        };
+        self.integrator.system_changed();
+        Ok(())
     }
 
     /// First derivatives of the torques (N m/s), applied from the current time until the
     /// end of the next `advance_to`: the torques ramp linearly within that step and end
     /// at their ramped values, after which the rates are cleared.
-    pub fn set_torque_rates(&mut self, _rates: Torques) -> Result<(), SimError> {
-        todo!()
+    pub fn set_torque_rates(&mut self, rates: Torques) -> Result<(), SimError> {
+        check_torques(rates, RATE_NAMES)?;
+        let t = self.time();
+        self.inputs = TorqueRamp {
+            t0: t,
+            start: self.inputs.at(t),
+            rate: rates,
+        };
+        self.integrator.system_changed();
+        Ok(())
     }
 
     /// The torques now.
     pub fn torques(&self) -> Torques {
-        todo!()
+        self.inputs.at(self.time())
     }
 
     /// Integrates exactly to `t_end` (> time()). Returns the contact changes it located.
     /// On failure the simulation stays at its last accepted state (`SimError::Solver`).
-    pub fn advance_to(&mut self, _t_end: f64) -> Result<Vec<ContactEvent>, SimError> {
-        todo!()
+    pub fn advance_to(&mut self, t_end: f64) -> Result<Vec<ContactEvent>, SimError> {
+        if !(t_end.is_finite() && t_end >= self.time()) {
+            return Err(SimError::Input {
+                input: "t_end",
+                message: format!(
+                    "must be finite and >= the current time {}, got {t_end}",
+                    self.time()
+                ),
+            });
+        }
+        let sys = GearSystem {
+            model: &self.model,
+            inputs: self.inputs,
+        };
+        let mut events = Vec::new();
+        let mut record = |e: &Event, _: &[f64; N_STATES]| events.push(ContactEvent::from_solver(e));
+        self.integrator
+            .advance_to(&sys, t_end, &mut record)
+            .map_err(|e| SimError::Solver {
+                last_time: self.integrator.time(),
+                message: e.to_string(),
+            })?;
+        let rate = self.inputs.rate;
+        if rate.motor != 0.0 || rate.load != 0.0 {
+            self.inputs = TorqueRamp {
+                t0: t_end,
+                ..TorqueRamp::constant(self.inputs.at(t_end))
+            };
+            self.integrator.system_changed();
+        }
+        Ok(events)
     }
 
     /// All outputs of MODEL.md section 7 at the current time.
     pub fn outputs(&self) -> Outputs {
-        todo!()
+        self.model
+            .outputs(self.time(), self.integrator.y(), self.torques())
     }
 
     /// The 24 states now (coordinates then velocities, SI).
     pub fn state(&self) -> [f64; 24] {
-        todo!()
+        *self.integrator.y()
     }
 
     pub fn stats(&self) -> Stats {
-        todo!()
+        self.integrator.stats()
+    }
+
+    /// The integrator's natural step for the next call (s).
+    pub fn step_size(&self) -> f64 {
+        self.integrator.step_size()
     }
 
     /// Everything needed to continue bit-exactly (time, states, torques and rates, step
     /// size, counters), as versioned bytes. Parameters are not included: a state is
     /// restored into a simulation built from the same parameters.
     pub fn save(&self) -> Vec<u8> {
-        todo!()
+        let solver = self.integrator.state().to_bytes();
+        let mut out = Vec::with_capacity(HEADER + solver.len());
+        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&VERSION.to_le_bytes());
+        out.extend_from_slice(&self.params_hash.to_le_bytes());
+        let r = &self.inputs;
+        for v in [r.t0, r.start.motor, r.start.load, r.rate.motor, r.rate.load] {
+            out.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+        out.extend_from_slice(&(solver.len() as u32).to_le_bytes());
+        out.extend_from_slice(&solver);
+        out
     }
 
     /// Restores a `save()`; a foreign, truncated or non-finite buffer is refused with
     /// `SimError::State` and nothing changes.
-    pub fn restore(&mut self, _bytes: &[u8]) -> Result<(), SimError> {
-        todo!()
+    pub fn restore(&mut self, bytes: &[u8]) -> Result<(), SimError> {
+        let bad = |m: String| Err(SimError::State(m));
+        if bytes.len() < 12 || bytes[..8] != MAGIC {
+            return bad("not a saved state of this FMU (bad magic)".into());
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
+        if version != VERSION {
+            return bad(format!(
+                "saved state version {version}, this FMU reads {VERSION}"
+            ));
+        }
+        if bytes.len() < HEADER {
+            return bad(format!("saved state truncated: {} bytes", bytes.len()));
+        }
+        let word = |k: usize| u64::from_le_bytes(bytes[12 + 8 * k..20 + 8 * k].try_into().unwrap());
+        if word(0) != self.params_hash {
+            return bad("saved from a model with other parameters".into());
+        }
+        let [t0, motor, load, motor_rate, load_rate] =
+            [1, 2, 3, 4, 5].map(|k| f64::from_bits(word(k)));
+        if let Some(v) = [t0, motor, load, motor_rate, load_rate]
+            .iter()
+            .find(|v| !v.is_finite())
+        {
+            return bad(format!("saved torque input {v} is not finite"));
+        }
+        let len = u32::from_le_bytes(bytes[HEADER - 4..HEADER].try_into().unwrap()) as usize;
+        if bytes.len() != HEADER + len {
+            return bad(format!(
+                "saved state is {} bytes long, its header says {}",
+                bytes.len(),
+                HEADER + len
+            ));
+        }
+        let solver = SolverState::from_bytes(&bytes[HEADER..]).map_err(SimError::State)?;
+        self.integrator
+            .set_state(&solver)
+            .map_err(|e| SimError::State(e.to_string()))?;
+        self.inputs = TorqueRamp {
+            t0,
+            start: Torques { motor, load },
+            rate: Torques {
+                motor: motor_rate,
+                load: load_rate,
+            },
+        };
+        Ok(())
     }
+}
+
+const MAGIC: [u8; 8] = *b"DHG-SIM\0";
+const VERSION: u32 = 1;
+/// Magic, version, parameter fingerprint, five f64 of the torque ramp, solver length.
+const HEADER: usize = 8 + 4 + 8 + 5 * 8 + 4;
+
+/// Input names of the motor and load torques, and of their rates.
+const TORQUE_NAMES: [&str; 2] = ["motorTorque", "loadTorque"];
+const RATE_NAMES: [&str; 2] = ["motorTorque rate", "loadTorque rate"];
+
+fn check_torques(t: Torques, names: [&'static str; 2]) -> Result<(), SimError> {
+    for (input, v) in names.into_iter().zip([t.motor, t.load]) {
+        if !v.is_finite() {
+            return Err(SimError::Input {
+                input,
+                message: format!("must be finite, got {v}"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// FNV-1a of the parameters' exact text form (Rust prints f64 so that it reads back
+/// bit-exactly), so that a state is not restored into another model.
+fn fingerprint(params: &Params) -> u64 {
+    format!("{params:?}")
+        .bytes()
+        .fold(0xcbf29ce484222325, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
+        })
 }

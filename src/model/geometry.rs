@@ -27,7 +27,48 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    pub fn new(_params: &Params) -> Self {
-        todo!()
+    /// MODEL.md section 2. `params` should be valid (`Params::validate`); the formulas
+    /// themselves do not check.
+    pub fn new(params: &Params) -> Self {
+        let cos_beta = params.beta.cos();
+        let alpha_t = (params.alpha_n.tan() / cos_beta).atan();
+        let r_pinion = params.m_n * params.z_p as f64 / (2.0 * cos_beta);
+        let r_gear = params.m_n * params.z_g as f64 / (2.0 * cos_beta);
+        let rb_pinion = r_pinion * alpha_t.cos();
+        let rb_gear = r_gear * alpha_t.cos();
+        let m_pinion_half = params.m_p / 2.0;
+        let m_gear_half = params.m_g / 2.0;
+        let j_pinion_half = m_pinion_half * r_pinion * r_pinion / 2.0;
+        let j_gear_half = m_gear_half * r_gear * r_gear / 2.0;
+        let m_e = 1.0 / (rb_pinion * rb_pinion / j_pinion_half + rb_gear * rb_gear / j_gear_half);
+        let w_n = (params.k_mn / m_e).sqrt();
+        let w_h = params.z_p as f64 * params.speed;
+        Geometry {
+            alpha_t,
+            r_pinion,
+            r_gear,
+            rb_pinion,
+            rb_gear,
+            m_pinion_half,
+            m_gear_half,
+            j_pinion_half,
+            j_gear_half,
+            m_e,
+            w_n,
+            w_h,
+        }
+    }
+
+    /// Base-radius ratio r_b / R_b (= z_p / z_g): the gear turns this much per pinion
+    /// radian in rigid rolling.
+    pub fn ratio(&self) -> f64 {
+        self.rb_pinion / self.rb_gear
+    }
+
+    /// Inertia of the rigid pair reduced to the pinion, J_p + J_g (r_b / R_b)^2, whole
+    /// wheels (kg m^2).
+    pub fn reduced_inertia(&self) -> f64 {
+        let n = self.ratio();
+        2.0 * self.j_pinion_half + 2.0 * self.j_gear_half * n * n
     }
 }

@@ -2,13 +2,19 @@
 //! twelve equations of motion, the initial state and the reported outputs.
 //! Pure functions over plain data: no FMI, no `unsafe`.
 
+mod dynamics;
+mod energy;
+mod equilibrium;
 mod geometry;
+pub mod mesh;
 mod outputs;
 mod params;
 
+pub use dynamics::{GearModel, GearSystem, MeshState, TorqueRamp, GEAR, PINION};
+pub use energy::Energy;
 pub use geometry::Geometry;
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
-pub use params::{InitialState, MeshPhase, ParamError, Params};
+pub use params::{InitialState, MeshPhase, ParamError, Params, MIN_TEETH};
 
 /// Number of states: 12 coordinates (MODEL.md section 1 order) then their 12 velocities.
 pub const N_STATES: usize = 24;
@@ -25,6 +31,9 @@ pub struct Torques {
 
 impl Default for Torques {
     fn default() -> Self {
-        Torques { motor: 300.0, load: 900.0 }
+        Torques {
+            motor: 300.0,
+            load: 900.0,
+        }
     }
 }

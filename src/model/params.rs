@@ -82,16 +82,225 @@ impl std::fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
+/// Largest helix angle accepted, 45 deg, with room for a degree value converted to rad.
+const BETA_MAX: f64 = std::f64::consts::FRAC_PI_4 * (1.0 + 1e-12);
+/// Largest normal pressure angle accepted, 45 deg (with the same room).
+const ALPHA_N_MAX: f64 = std::f64::consts::FRAC_PI_4 * (1.0 + 1e-12);
+/// Smallest tooth number accepted.
+pub const MIN_TEETH: u32 = 6;
+
 impl Default for Params {
+    /// MODEL.md section 8 (the paper's section 3): angles in rad, the speed in rad/s.
     fn default() -> Self {
-        todo!("MODEL.md section 8 defaults")
+        Params {
+            z_p: 30,
+            z_g: 90,
+            m_n: 3e-3,
+            alpha_n: 20f64.to_radians(),
+            beta: 10f64.to_radians(),
+            face_width: 60e-3,
+            b_n: 0.1e-3,
+            g: 9.8,
+            speed: 5000.0 * std::f64::consts::PI / 30.0,
+            m_p: 5.0,
+            m_g: 45.0,
+            k_mn: 6e8,
+            k_ma: 2e8,
+            zeta_m: 0.07,
+            k_py: 6.15e9,
+            xi_py: 0.008,
+            k_gy: 6.15e9,
+            xi_gy: 0.008,
+            k_gz: 3.03e6,
+            xi_gz: 0.008,
+            k_pz: 0.0,
+            xi_pz: 0.0,
+            k_plr: 6.02e10,
+            xi_plr: 0.1,
+            k_glr: 6.02e10,
+            xi_glr: 0.1,
+            k_pt: 0.0,
+            k_gt: 0.0,
+            phi_k_l: 0.0,
+            phi_k_r: 0.0,
+            e_m_l: 0.0,
+            e_m_r: 0.0,
+            e_a_l: 0.0,
+            e_a_r: 0.0,
+            phi_e_l: 0.0,
+            phi_e_r: 0.0,
+            mesh_phase: MeshPhase::Angle,
+            damping_in_backlash: true,
+            torsional_only: false,
+            initial_state: InitialState::Equilibrium,
+        }
+    }
+}
+
+fn err(parameter: &'static str, message: impl Into<String>) -> ParamError {
+    ParamError {
+        parameter,
+        message: message.into(),
     }
 }
 
 impl Params {
+    /// Every real parameter with its FMI name, in FMI.md order.
+    pub fn reals(&self) -> [(&'static str, f64); 34] {
+        [
+            ("m_n", self.m_n),
+            ("alpha_n", self.alpha_n),
+            ("beta", self.beta),
+            ("B", self.face_width),
+            ("b_n", self.b_n),
+            ("g", self.g),
+            ("speed", self.speed),
+            ("m_p", self.m_p),
+            ("m_g", self.m_g),
+            ("K_mn", self.k_mn),
+            ("K_ma", self.k_ma),
+            ("zeta_m", self.zeta_m),
+            ("k_py", self.k_py),
+            ("xi_py", self.xi_py),
+            ("k_gy", self.k_gy),
+            ("xi_gy", self.xi_gy),
+            ("k_gz", self.k_gz),
+            ("xi_gz", self.xi_gz),
+            ("k_pz", self.k_pz),
+            ("xi_pz", self.xi_pz),
+            ("k_plr", self.k_plr),
+            ("xi_plr", self.xi_plr),
+            ("k_glr", self.k_glr),
+            ("xi_glr", self.xi_glr),
+            ("k_pt", self.k_pt),
+            ("k_gt", self.k_gt),
+            ("phi_k_l", self.phi_k_l),
+            ("phi_k_r", self.phi_k_r),
+            ("e_m_l", self.e_m_l),
+            ("e_m_r", self.e_m_r),
+            ("e_a_l", self.e_a_l),
+            ("e_a_r", self.e_a_r),
+            ("phi_e_l", self.phi_e_l),
+            ("phi_e_r", self.phi_e_r),
+        ]
+    }
+
     /// Rejects values that make no physical sense (FMI.md "Behaviour an importer relies
     /// on"), naming the first offending parameter and its rule.
+    ///
+    /// Rules (docs/model.md, "Parameter rules"): every real finite; z_p, z_g >= 6;
+    /// m_n, B, m_p, m_g, K_mn > 0; 0 < alpha_n <= 45 deg; 0 <= beta <= 45 deg (0 is a
+    /// spur pair); 0 <= K_ma < K_mn; b_n >= 0 (0: no backlash); speed >= 0; every support
+    /// and coupling stiffness, damping ratio, zeta_m and e_a_i >= 0.
     pub fn validate(&self) -> Result<(), ParamError> {
-        todo!()
+        for (name, value) in self.reals() {
+            if !value.is_finite() {
+                return Err(err(name, format!("must be a finite number (got {value})")));
+            }
+        }
+        for (name, z) in [("z_p", self.z_p), ("z_g", self.z_g)] {
+            if z < MIN_TEETH {
+                return Err(err(
+                    name,
+                    format!("tooth number must be at least {MIN_TEETH} (got {z})"),
+                ));
+            }
+        }
+        for (name, value, what) in [
+            ("m_n", self.m_n, "normal module"),
+            ("B", self.face_width, "face width"),
+            ("m_p", self.m_p, "pinion mass"),
+            ("m_g", self.m_g, "gear mass"),
+            ("K_mn", self.k_mn, "mean mesh stiffness"),
+        ] {
+            if value <= 0.0 {
+                return Err(err(name, format!("{what} must be > 0 (got {value})")));
+            }
+        }
+        if !(self.alpha_n > 0.0 && self.alpha_n <= ALPHA_N_MAX) {
+            return Err(err(
+                "alpha_n",
+                format!(
+                    "normal pressure angle must be in (0, 45] deg (got {} deg)",
+                    self.alpha_n.to_degrees()
+                ),
+            ));
+        }
+        if !(self.beta >= 0.0 && self.beta <= BETA_MAX) {
+            return Err(err(
+                "beta",
+                format!(
+                    "helix angle must be in [0, 45] deg (got {} deg)",
+                    self.beta.to_degrees()
+                ),
+            ));
+        }
+        if self.k_ma < 0.0 {
+            return Err(err(
+                "K_ma",
+                format!("stiffness amplitude must be >= 0 (got {})", self.k_ma),
+            ));
+        }
+        if self.k_ma >= self.k_mn {
+            return Err(err(
+                "K_ma",
+                format!(
+                    "stiffness amplitude must be < K_mn = {} so that the mesh stiffness stays \
+                     positive (got {})",
+                    self.k_mn, self.k_ma
+                ),
+            ));
+        }
+        if self.b_n < 0.0 {
+            return Err(err(
+                "b_n",
+                format!("half backlash must be >= 0 (got {})", self.b_n),
+            ));
+        }
+        if self.speed < 0.0 {
+            return Err(err(
+                "speed",
+                format!("nominal speed must be >= 0 (got {})", self.speed),
+            ));
+        }
+        for (name, value) in [
+            ("zeta_m", self.zeta_m),
+            ("xi_py", self.xi_py),
+            ("xi_gy", self.xi_gy),
+            ("xi_gz", self.xi_gz),
+            ("xi_pz", self.xi_pz),
+            ("xi_plr", self.xi_plr),
+            ("xi_glr", self.xi_glr),
+        ] {
+            if value < 0.0 {
+                return Err(err(
+                    name,
+                    format!("damping ratio must be >= 0 (got {value})"),
+                ));
+            }
+        }
+        for (name, value) in [
+            ("k_py", self.k_py),
+            ("k_gy", self.k_gy),
+            ("k_gz", self.k_gz),
+            ("k_pz", self.k_pz),
+            ("k_plr", self.k_plr),
+            ("k_glr", self.k_glr),
+            ("k_pt", self.k_pt),
+            ("k_gt", self.k_gt),
+        ] {
+            if value < 0.0 {
+                return Err(err(name, format!("stiffness must be >= 0 (got {value})")));
+            }
+        }
+        for (name, value) in [("e_a_l", self.e_a_l), ("e_a_r", self.e_a_r)] {
+            if value < 0.0 {
+                return Err(err(
+                    name,
+                    format!("transmission error amplitude must be >= 0 (got {value})"),
+                ));
+            }
+        }
+        Ok(())
     }
 }

@@ -5,11 +5,22 @@
 //! CONTRACT (fixed; the model and the FMI layer are written against it):
 //! - `OdeSystem<N>`: `rhs(t, y, dydt)`; `N_EVENTS` event functions `events(t, y, g)`
 //!   whose sign changes the integrator locates; a step ends exactly at an event.
-//! - `Settings { rtol, atol: [f64; N], h_max, h_min, max_steps }`: the error of state i
-//!   is measured against `atol[i] + rtol * |y_i| * rel[i]` ... see `Settings` docs.
+//! - `Settings { rtol, scale: [f64; N], h_max, h_min, max_steps_per_call }`: the error of
+//!   state i is measured against `rtol * scale[i]` (see [`Settings`]).
 //! - `Integrator<N>::new(settings, t0, y0)`, `advance_to(&sys, t_end, &mut on_event)`
 //!   integrates exactly to `t_end` and keeps its natural step size for the next call;
 //!   `state()` / `set_state()` and `SolverState::{to_bytes, from_bytes}`.
+
+mod control;
+mod dense;
+mod events;
+mod integrator;
+mod state;
+mod tableau;
+
+pub use events::Event;
+pub use integrator::Integrator;
+pub use state::{SolverState, Stats};
 
 pub trait OdeSystem<const N: usize> {
     /// Number of event functions (at most `MAX_EVENTS`).
@@ -20,3 +31,116 @@ pub trait OdeSystem<const N: usize> {
 }
 
 pub const MAX_EVENTS: usize = 8;
+
+/// How the integrator controls its error and how far it may go.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings<const N: usize> {
+    /// Relative tolerance: the local error of state i (RMS over the states) is kept
+    /// below `rtol * scale[i]`.
+    pub rtol: f64,
+    /// The natural size of each state (> 0). Using a fixed scale rather than |y_i| keeps
+    /// states that pass through zero (deflections, velocities) from demanding absurd
+    /// accuracy, and makes the tolerance mean the same thing for every state.
+    pub scale: [f64; N],
+    /// Largest step (s); 0 means unlimited.
+    pub h_max: f64,
+    /// Smallest step the controller may choose (s); a rejection below it is an error.
+    /// The last step before a requested time or an event may be shorter.
+    pub h_min: f64,
+    /// Most step attempts (accepted or rejected) in one `advance_to`; 0 means unlimited.
+    pub max_steps_per_call: u64,
+}
+
+impl<const N: usize> Settings<N> {
+    /// Checks every field, naming the first one that breaks its rule.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad =
+            |field: &'static str, message: String| Err(SolverError::Settings { field, message });
+        if !(self.rtol > 0.0 && self.rtol <= 0.1) {
+            return bad("rtol", format!("must be in (0, 0.1], got {}", self.rtol));
+        }
+        if let Some((i, s)) = self
+            .scale
+            .iter()
+            .enumerate()
+            .find(|(_, s)| !(s.is_finite() && **s > 0.0))
+        {
+            return bad(
+                "scale",
+                format!("scale[{i}] must be finite and > 0, got {s}"),
+            );
+        }
+        if !(self.h_max.is_finite() && self.h_max >= 0.0) {
+            return bad(
+                "h_max",
+                format!("must be finite and >= 0, got {}", self.h_max),
+            );
+        }
+        if !(self.h_min.is_finite() && self.h_min >= 0.0) {
+            return bad(
+                "h_min",
+                format!("must be finite and >= 0, got {}", self.h_min),
+            );
+        }
+        if self.h_max > 0.0 && self.h_min > self.h_max {
+            return bad(
+                "h_min",
+                format!("must not exceed h_max = {}, got {}", self.h_max, self.h_min),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Why the integrator could not go on. After any of these it stays at its last accepted
+/// step (`t` in the variants that carry one).
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverError {
+    /// A setting breaks its rule.
+    Settings {
+        field: &'static str,
+        message: String,
+    },
+    /// The requested end time is before the current time or not finite.
+    BadTime { t: f64, t_end: f64 },
+    /// An initial or restored state is unusable (non-finite, wrong size...).
+    BadState(String),
+    /// The error test would need a step below `h_min`.
+    StepTooSmall { t: f64, h: f64, h_min: f64 },
+    /// The right-hand side or the state became non-finite and shorter steps did not help.
+    NonFinite { t: f64 },
+    /// `max_steps_per_call` step attempts did not reach the requested time.
+    TooManySteps { t: f64, steps: u64 },
+}
+
+impl std::fmt::Display for SolverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolverError::Settings { field, message } => write!(f, "setting {field}: {message}"),
+            SolverError::BadTime { t, t_end } => write!(
+                f,
+                "cannot advance from t = {t} s to t_end = {t_end} s (must be finite and >= t)"
+            ),
+            SolverError::BadState(m) => write!(f, "unusable state: {m}"),
+            SolverError::StepTooSmall { t, h, h_min } => write!(
+                f,
+                "step size {h:e} s below the minimum {h_min:e} s at t = {t} s \
+                 (tolerance cannot be met)"
+            ),
+            SolverError::NonFinite { t } => {
+                write!(
+                    f,
+                    "the state or its derivative became non-finite after t = {t} s"
+                )
+            }
+            SolverError::TooManySteps { t, steps } => {
+                write!(
+                    f,
+                    "{steps} step attempts in one call did not get past t = {t} s"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}

@@ -1,0 +1,413 @@
+//! The PNG figures: for each of the paper's Figures 3-5 a time history, a phase portrait,
+//! an amplitude spectrum with the mesh harmonics marked and a Poincare section, in the
+//! paper's dimensionless units (bottom and left axes) with SI on the top and right axes;
+//! and one figure of the mesh forces and the dynamic factor over a few mesh periods.
+
+use crate::analysis;
+use crate::importer::Recording;
+use crate::summary::{self, HARMONICS};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::error::Error;
+use std::ops::Range;
+use std::path::Path;
+
+type Panel<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
+type Outcome = Result<(), Box<dyn Error>>;
+
+const FONT: &str = "sans-serif";
+const POINCARE: RGBColor = RGBColor(200, 30, 30);
+const HARMONIC_MARK: RGBColor = RGBColor(230, 120, 0);
+const LEFT: RGBColor = RGBColor(20, 80, 180);
+const RIGHT: RGBColor = RGBColor(0, 150, 90);
+
+/// ab_glyph draws with fonts registered here, so no system font library is needed.
+pub fn register_fonts() -> Result<(), String> {
+    plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+        .and_then(|_| plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold()))
+        .map_err(|_| "the embedded DejaVu Sans font was refused".to_string())
+}
+
+/// A linear panel: primary (dimensionless) ranges and descriptions, and the factors that
+/// turn a primary value into the SI value of the secondary axes.
+struct Axes {
+    x: Range<f64>,
+    y: Range<f64>,
+    x_desc: String,
+    y_desc: String,
+    x_si: (f64, String),
+    y_si: (f64, String),
+}
+
+fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() || !hi.is_finite() {
+        return -1.0..1.0;
+    }
+    let span = (hi - lo).max(1e-9 * hi.abs().max(1.0));
+    (lo - 0.06 * span)..(hi + 0.06 * span)
+}
+
+fn scaled(range: &Range<f64>, factor: f64) -> Range<f64> {
+    let (a, b) = (range.start * factor, range.end * factor);
+    a.min(b)..a.max(b)
+}
+
+fn linear_panel<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    axes: &Axes,
+    draw: impl FnOnce(&mut Panel<'a, 'b>) -> Outcome,
+) -> Outcome {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 24).into_font().style(FontStyle::Bold))
+        .margin(12)
+        .x_label_area_size(52)
+        .y_label_area_size(78)
+        .top_x_label_area_size(48)
+        .right_y_label_area_size(78)
+        .build_cartesian_2d(axes.x.clone(), axes.y.clone())?
+        .set_secondary_coord(scaled(&axes.x, axes.x_si.0), scaled(&axes.y, axes.y_si.0));
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc.as_str())
+        .y_desc(axes.y_desc.as_str())
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 19))
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_labels(8)
+        .y_labels(8)
+        .draw()?;
+    chart
+        .configure_secondary_axes()
+        .x_desc(axes.x_si.1.as_str())
+        .y_desc(axes.y_si.1.as_str())
+        .label_style((FONT, 15).into_font().color(&RGBColor(90, 90, 90)))
+        .axis_desc_style((FONT, 17).into_font().color(&RGBColor(90, 90, 90)))
+        .x_labels(6)
+        .y_labels(8)
+        .draw()?;
+    draw(&mut chart)?;
+    Ok(())
+}
+
+/// One of the paper's Figures 3-5 for one coordinate.
+pub fn coordinate_figure(
+    rec: &Recording,
+    figure: usize,
+    coordinate: &str,
+    title: &str,
+    path: &Path,
+) -> Outcome {
+    let case = rec.case;
+    let (p, rate) = summary::phase_trajectory(rec, coordinate)?;
+    let step_tau = rec.step * case.w_n;
+    let spp = rec.plan.samples_per_period;
+    let length_si = case.b_n * 1e6; // um per unit p
+    let velocity_si = case.b_n * case.w_n; // m/s per unit dp/dtau
+    let sections = analysis::poincare_indices(p.len(), spp);
+    let paper_index = summary::COORDINATES
+        .iter()
+        .position(|c| *c == coordinate)
+        .unwrap_or(0)
+        + 1;
+
+    let root = BitMapBackend::new(path, (1800, 1360)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (header, body) = root.split_vertically(64);
+    header.draw(&Text::new(
+        format!(
+            "Figure {figure}: {title} (p{paper_index} = {coordinate} / b_n), paper case, 5000 rpm"
+        ),
+        (24, 16),
+        (FONT, 30).into_font().style(FontStyle::Bold),
+    ))?;
+    let panels = body.split_evenly((2, 2));
+
+    // (a) the last few mesh periods, with the Poincare samples on the trace.
+    let shown = (10 * spp).min(p.len());
+    let first = p.len() - shown;
+    let tau0 = rec.time[0] * case.w_n;
+    let tau: Vec<f64> = (0..p.len()).map(|i| tau0 + i as f64 * step_tau).collect();
+    let time_axes = Axes {
+        x: tau[first]..tau[p.len() - 1],
+        y: padded(p[first..].iter().copied()),
+        x_desc: "dimensionless time tau = w_n t".into(),
+        y_desc: format!("p{paper_index}"),
+        x_si: (1e3 / case.w_n, "time t (ms)".into()),
+        y_si: (length_si, "displacement (um)".into()),
+    };
+    linear_panel(
+        &panels[0],
+        "(a) time history, last 10 mesh periods",
+        &time_axes,
+        |c| {
+            c.draw_series(LineSeries::new(
+                (first..p.len()).map(|i| (tau[i], p[i])),
+                LEFT.stroke_width(2),
+            ))?;
+            c.draw_series(
+                sections
+                    .iter()
+                    .filter(|&&i| i >= first)
+                    .map(|&i| Circle::new((tau[i], p[i]), 5, POINCARE.filled())),
+            )?
+            .label("once per mesh period")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, POINCARE.filled()));
+            c.configure_series_labels()
+                .label_font((FONT, 16))
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()?;
+            Ok(())
+        },
+    )?;
+
+    // (b) phase portrait of the whole window; (d) uses the same ranges, so a single
+    // repeating point (period 1) shows where it sits on the orbit.
+    let phase_axes = Axes {
+        x: padded(p.iter().copied()),
+        y: padded(rate.iter().copied()),
+        x_desc: format!("p{paper_index}"),
+        y_desc: format!("dp{paper_index}/dtau"),
+        x_si: (length_si, "displacement (um)".into()),
+        y_si: (velocity_si, "velocity (m/s)".into()),
+    };
+    linear_panel(&panels[1], "(b) phase portrait", &phase_axes, |c| {
+        c.draw_series(LineSeries::new(
+            p.iter().copied().zip(rate.iter().copied()),
+            LEFT.mix(0.8),
+        ))?;
+        Ok(())
+    })?;
+
+    spectrum_panel(&panels[2], rec, &p)?;
+
+    let motion = summary::motion_of(rec, coordinate)?.describe();
+    let caption = format!("(d) Poincare section: {motion}, {} points", sections.len());
+    linear_panel(&panels[3], &caption, &phase_axes, |c| {
+        c.draw_series(LineSeries::new(
+            p.iter().copied().zip(rate.iter().copied()),
+            RGBColor(215, 215, 215),
+        ))?;
+        c.draw_series(
+            sections
+                .iter()
+                .map(|&i| Circle::new((p[i], rate[i]), 4, POINCARE.filled())),
+        )?;
+        Ok(())
+    })?;
+    root.present()?;
+    Ok(())
+}
+
+/// (c) amplitude spectrum on a log scale, mesh harmonics marked and numbered.
+fn spectrum_panel(area: &Area, rec: &Recording, p: &[f64]) -> Outcome {
+    let case = rec.case;
+    let spectrum = analysis::amplitude_spectrum(p, rec.step * case.w_n);
+    // Bin frequencies are in cycles per unit tau; 2 pi of them make omega / w_n.
+    let omega: Vec<f64> = spectrum
+        .frequency
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect();
+    let ratio = case.w_h / case.w_n;
+    let x_max = (HARMONICS as f64 + 0.5) * ratio;
+    let top = spectrum
+        .amplitude
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    let floor = top * 1e-7;
+    let y = floor..top * 3.0;
+    let hz = case.w_n / (2.0 * std::f64::consts::PI) / 1e3;
+    let um = case.b_n * 1e6;
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            "(c) amplitude spectrum (mesh harmonics h x f_m marked)",
+            (FONT, 24).into_font().style(FontStyle::Bold),
+        )
+        .margin(12)
+        .x_label_area_size(52)
+        .y_label_area_size(78)
+        .top_x_label_area_size(48)
+        .right_y_label_area_size(78)
+        .build_cartesian_2d(0.0..x_max, y.clone().log_scale())?
+        .set_secondary_coord(0.0..x_max * hz, (y.start * um..y.end * um).log_scale());
+    chart
+        .configure_mesh()
+        .x_desc("dimensionless frequency omega / w_n")
+        .y_desc("amplitude of p")
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 19))
+        .light_line_style(RGBColor(235, 235, 235))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    chart
+        .configure_secondary_axes()
+        .x_desc("frequency (kHz)")
+        .y_desc("amplitude (um)")
+        .label_style((FONT, 15).into_font().color(&RGBColor(90, 90, 90)))
+        .axis_desc_style((FONT, 17).into_font().color(&RGBColor(90, 90, 90)))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    for h in 1..=HARMONICS {
+        let x = h as f64 * ratio;
+        chart.draw_series(DashedLineSeries::new(
+            vec![(x, floor), (x, top * 3.0)],
+            6,
+            4,
+            HARMONIC_MARK.stroke_width(1),
+        ))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{h}"),
+            (x + 0.03 * ratio, top * 1.6),
+            (FONT, 15).into_font().color(&HARMONIC_MARK),
+        )))?;
+    }
+    chart.draw_series(
+        omega
+            .iter()
+            .zip(&spectrum.amplitude)
+            .skip(1)
+            .filter(|(w, a)| **w <= x_max && **a > floor)
+            .map(|(&w, &a)| PathElement::new(vec![(w, floor), (w, a)], LEFT.stroke_width(2))),
+    )?;
+    Ok(())
+}
+
+/// Both mesh forces and both dynamic factors over the first few periods of the window,
+/// with the spans of contact loss or back-side contact shaded.
+pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
+    let case = rec.case;
+    let spp = rec.plan.samples_per_period;
+    let n = (periods * spp + 1).min(rec.time.len());
+    let period = case.mesh_period();
+    let cycles: Vec<f64> = rec.time[..n]
+        .iter()
+        .map(|t| (t - rec.time[0]) / period)
+        .collect();
+    let force = [rec.column("mesh.left.F")?, rec.column("mesh.right.F")?];
+    let factor = [rec.column("mesh.left.Kv")?, rec.column("mesh.right.Kv")?];
+    let contact = [
+        rec.column("mesh.left.contact")?,
+        rec.column("mesh.right.contact")?,
+    ];
+    let static_force = case.static_force;
+
+    let root = BitMapBackend::new(path, (1800, 1200)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (header, body) = root.split_vertically(64);
+    header.draw(&Text::new(
+        format!("Mesh forces and dynamic factor over {periods} mesh periods, paper case, 5000 rpm"),
+        (24, 16),
+        (FONT, 30).into_font().style(FontStyle::Bold),
+    ))?;
+    let (upper, lower) = body.split_vertically(body.dim_in_pixel().1 / 2);
+    let x = 0.0..cycles[n - 1];
+    let x_si = (period * 1e3, "time since the window start (ms)".to_string());
+    let f_range = padded(
+        force
+            .iter()
+            .flat_map(|f| f[..n].iter().copied())
+            .chain([0.0, static_force]),
+    );
+    let k_range = padded(
+        factor
+            .iter()
+            .flat_map(|f| f[..n].iter().copied())
+            .chain([0.0, 1.0]),
+    );
+
+    let shade = |c: &mut Panel, y: &Range<f64>| -> Outcome {
+        for (h, state) in contact.iter().enumerate() {
+            let color = if h == 0 { LEFT } else { RIGHT };
+            c.draw_series(
+                (0..n.saturating_sub(1))
+                    .filter(|&i| state[i].round() as i32 != 1)
+                    .map(|i| {
+                        Rectangle::new(
+                            [(cycles[i], y.start), (cycles[i + 1], y.end)],
+                            color.mix(0.12).filled(),
+                        )
+                    }),
+            )?;
+        }
+        Ok(())
+    };
+    let curves = |c: &mut Panel, data: &[&[f64]; 2], what: &str| -> Outcome {
+        for (h, (series, color)) in data.iter().zip([LEFT, RIGHT]).enumerate() {
+            let side = if h == 0 { "left" } else { "right" };
+            c.draw_series(LineSeries::new(
+                (0..n).map(|i| (cycles[i], series[i])),
+                color.stroke_width(3),
+            ))?
+            .label(format!("{what}, {side} helix"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+            });
+        }
+        Ok(())
+    };
+    let axes = Axes {
+        x: x.clone(),
+        y: scaled(&f_range, 1e-3),
+        x_desc: "mesh periods t / T_m".into(),
+        y_desc: "normal mesh force F (kN)".into(),
+        x_si: x_si.clone(),
+        y_si: (1.0 / (static_force * 1e-3), "F / F_st".into()),
+    };
+    linear_panel(
+        &upper,
+        "(a) normal mesh forces F_l, F_r (shaded: teeth not in drive-side contact)",
+        &axes,
+        |c| {
+            shade(c, &axes.y)?;
+            c.draw_series(DashedLineSeries::new(
+                vec![(x.start, static_force * 1e-3), (x.end, static_force * 1e-3)],
+                10,
+                6,
+                BLACK.stroke_width(2),
+            ))?
+            .label(format!("static force F_st = {:.0} N", static_force))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+            let kilo: [Vec<f64>; 2] = [
+                force[0].iter().map(|v| v * 1e-3).collect(),
+                force[1].iter().map(|v| v * 1e-3).collect(),
+            ];
+            curves(c, &[&kilo[0], &kilo[1]], "F")?;
+            c.configure_series_labels()
+                .label_font((FONT, 17))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()?;
+            Ok(())
+        },
+    )?;
+    let axes = Axes {
+        x,
+        y: k_range,
+        x_desc: "mesh periods t / T_m".into(),
+        y_desc: "dynamic factor K_v = F / F_st".into(),
+        x_si,
+        y_si: (static_force * 1e-3, "F (kN)".into()),
+    };
+    linear_panel(&lower, "(b) dynamic factors K_v,l, K_v,r", &axes, |c| {
+        shade(c, &axes.y)?;
+        curves(c, &[factor[0], factor[1]], "K_v")?;
+        c.configure_series_labels()
+            .label_font((FONT, 17))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    })?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,124 @@
+//! The paper's case (MODEL.md section 8, all defaults) run through the packaged FMU as an
+//! importing tool runs it, with the figures and numbers of the paper's section 3.
+//!
+//!     cargo run --release --example paper [-- --help]
+//!
+//! Writes to `results/paper/`: `paper_outputs.csv` (every output over the steady window),
+//! `figure3_pinion_y.png`, `figure4_gear_y.png`, `figure5_gear_z.png`,
+//! `mesh_forces.png`, `summary.json`; prints the summary table. See docs/paper.md.
+
+mod analysis;
+mod figures;
+mod importer;
+mod summary;
+
+use clap::Parser;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(about = "The paper's double-helical gear case, run through the packaged FMU")]
+struct Args {
+    /// The FMU to import.
+    #[arg(long, default_value = env!("DHG_FMU_PATH"))]
+    fmu: PathBuf,
+    /// Output directory.
+    #[arg(long, default_value = "results/paper")]
+    out: PathBuf,
+    /// Mesh periods simulated before the window, for the transient to die out.
+    #[arg(long, default_value_t = 250)]
+    settle_periods: usize,
+    /// Mesh periods in the steady window (at least 100 for the paper's figures).
+    #[arg(long, default_value_t = 200)]
+    periods: usize,
+    /// Samples per mesh period in the window.
+    #[arg(long, default_value_t = 64)]
+    samples_per_period: usize,
+}
+
+fn write_csv(rec: &importer::Recording, path: &Path) -> std::io::Result<()> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write!(out, "time,tau")?;
+    for name in &rec.names {
+        write!(out, ",{name}")?;
+    }
+    writeln!(out)?;
+    for (i, t) in rec.time.iter().enumerate() {
+        write!(out, "{t:.9e},{:.9e}", t * rec.case.w_n)?;
+        for column in &rec.columns {
+            write!(out, ",{:.9e}", column[i])?;
+        }
+        writeln!(out)?;
+    }
+    out.flush()
+}
+
+fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+    let started = std::time::Instant::now();
+    let plan = importer::RunPlan {
+        settle_periods: args.settle_periods,
+        window_periods: args.periods,
+        samples_per_period: args.samples_per_period,
+    };
+    std::fs::create_dir_all(&args.out)?;
+    println!("importing {}", args.fmu.display());
+    let bar = indicatif::ProgressBar::new((plan.settle_periods + plan.window_periods) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg:>14} [{bar:40}] {pos}/{len} mesh periods, {elapsed} (eta {eta})",
+        )?
+        .progress_chars("=> "),
+    );
+    bar.set_message("settling");
+    let rec = importer::run_paper_case(&args.fmu, plan, &mut |done, _| {
+        if done == plan.settle_periods + 1 {
+            bar.set_message("recording");
+        }
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_with_message("simulated");
+    let simulated = started.elapsed();
+
+    let csv = args.out.join("paper_outputs.csv");
+    write_csv(&rec, &csv)?;
+    let summary = summary::summarize(&rec)?;
+    std::fs::write(
+        args.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)? + "\n",
+    )?;
+
+    figures::register_fonts()?;
+    let titles = [
+        "pinion, y direction",
+        "gear, y direction",
+        "gear, z direction",
+    ];
+    let files = [
+        "figure3_pinion_y.png",
+        "figure4_gear_y.png",
+        "figure5_gear_z.png",
+    ];
+    for (((figure, coordinate), title), file) in summary::FIGURES.iter().zip(titles).zip(files) {
+        figures::coordinate_figure(&rec, *figure, coordinate, title, &args.out.join(file))?;
+    }
+    figures::force_figure(&rec, 4, &args.out.join("mesh_forces.png"))?;
+
+    print!("{}", summary::table(&summary));
+    println!(
+        "wrote {} ({} samples x {} outputs), 4 figures and summary.json to {}; simulation {:.1} s, total {:.1} s",
+        csv.display(),
+        rec.time.len(),
+        rec.names.len(),
+        args.out.display(),
+        simulated.as_secs_f64(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run(Args::parse()) {
+        eprintln!("paper: {e}");
+        std::process::exit(1);
+    }
+}

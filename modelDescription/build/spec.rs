@@ -1,0 +1,262 @@
+//! The contents of `modelDescription/variables.toml`, read and checked once.
+
+use serde::Deserialize;
+use std::collections::{BTreeMap, HashSet};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    pub model: Model,
+    pub default_experiment: DefaultExperiment,
+    pub log_category: Vec<LogCategory>,
+    pub unit: Vec<Unit>,
+    pub enumeration: Vec<Enumeration>,
+    pub variable: Vec<Variable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model {
+    pub name: String,
+    pub description: String,
+    pub version: String,
+    pub license: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DefaultExperiment {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    pub tolerance: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogCategory {
+    pub name: String,
+    pub description: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Unit {
+    pub name: String,
+    /// Exponents of the SI base units (kg, m, s, A, K, mol, cd, rad).
+    pub base: BTreeMap<String, i32>,
+    #[serde(default)]
+    pub display: Vec<DisplayUnit>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisplayUnit {
+    pub name: String,
+    pub factor: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Enumeration {
+    pub name: String,
+    pub description: String,
+    pub items: Vec<EnumerationItem>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnumerationItem {
+    pub name: String,
+    pub value: i32,
+    pub description: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub enum Type {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality {
+    Input,
+    Output,
+    Parameter,
+    CalculatedParameter,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Variability {
+    Continuous,
+    Discrete,
+    Fixed,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Start {
+    Boolean(bool),
+    Integer(i64),
+    Real(f64),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    #[serde(rename = "type")]
+    pub ty: Type,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub declared_type: Option<String>,
+    pub start: Option<Start>,
+    pub unit: Option<String>,
+    pub display_unit: Option<String>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub rust: Option<String>,
+    pub depends_on: Option<Vec<String>>,
+    pub description: String,
+}
+
+impl Variable {
+    /// The Rust enum variant: given, or the name in UpperCamelCase ("mesh.left.F" is
+    /// `MeshLeftF`, "p[3]" is `P3`).
+    pub fn rust_name(&self) -> String {
+        if let Some(r) = &self.rust {
+            return r.clone();
+        }
+        self.name
+            .split(|c: char| !c.is_ascii_alphanumeric())
+            .filter(|part| !part.is_empty())
+            .map(|part| {
+                let mut chars = part.chars();
+                let first = chars.next().map(|c| c.to_ascii_uppercase());
+                first.into_iter().chain(chars).collect::<String>()
+            })
+            .collect()
+    }
+
+    pub fn start_as_real(&self) -> Option<f64> {
+        match self.start? {
+            Start::Real(v) => Some(v),
+            Start::Integer(v) => Some(v as f64),
+            Start::Boolean(_) => None,
+        }
+    }
+}
+
+impl Spec {
+    pub fn read(path: &std::path::Path) -> Result<Spec, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let spec: Spec = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        spec.check()?;
+        Ok(spec)
+    }
+
+    pub fn enumeration(&self, name: &str) -> Option<&Enumeration> {
+        self.enumeration.iter().find(|e| e.name == name)
+    }
+
+    /// Rules the XML schema and the generated Rust rely on; each error names the variable.
+    fn check(&self) -> Result<(), String> {
+        let mut names = HashSet::new();
+        let mut vrs = HashSet::new();
+        let mut rust_names = HashSet::new();
+        let units: HashSet<&str> = self.unit.iter().map(|u| u.name.as_str()).collect();
+        for v in &self.variable {
+            let bad = |rule: &str| Err(format!("variables.toml: variable {}: {rule}", v.name));
+            if !names.insert(v.name.as_str()) {
+                return bad("name defined twice");
+            }
+            if !vrs.insert(v.vr) {
+                return bad("value reference used twice");
+            }
+            if !rust_names.insert((v.ty == Type::Boolean, v.rust_name())) {
+                return bad("its Rust name clashes with another variable's; give `rust`");
+            }
+            let settable = matches!(v.causality, Causality::Input | Causality::Parameter);
+            if settable != v.start.is_some() {
+                return bad("inputs and parameters need a start value, others must not have one");
+            }
+            let start_fits = match (v.ty, v.start) {
+                (_, None) => true,
+                (Type::Real, Some(Start::Real(_))) => true,
+                (Type::Integer | Type::Enumeration, Some(Start::Integer(_))) => true,
+                (Type::Boolean, Some(Start::Boolean(_))) => true,
+                _ => false,
+            };
+            if !start_fits {
+                return bad("start value of the wrong type");
+            }
+            if v.ty == Type::Enumeration {
+                match v.declared_type.as_deref().and_then(|t| self.enumeration(t)) {
+                    Some(e) => {
+                        if let Some(Start::Integer(s)) = v.start {
+                            if !e.items.iter().any(|i| i64::from(i.value) == s) {
+                                return bad("start is not an item of its enumeration");
+                            }
+                        }
+                    }
+                    None => {
+                        return bad("an Enumeration needs a declared_type from [[enumeration]]")
+                    }
+                }
+            }
+            for unit in [&v.unit, &v.display_unit].into_iter().flatten() {
+                let known = units.contains(unit.as_str())
+                    || self
+                        .unit
+                        .iter()
+                        .any(|u| u.display.iter().any(|d| &d.name == unit));
+                if !known {
+                    return bad("unit or display unit not in [[unit]]");
+                }
+            }
+            if let (Some(lo), Some(hi)) = (v.min, v.max) {
+                if lo > hi {
+                    return bad("min above max");
+                }
+            }
+            if let Some(s) = v.start_as_real() {
+                if v.min.is_some_and(|lo| s < lo) || v.max.is_some_and(|hi| s > hi) {
+                    return bad("start outside min..max");
+                }
+            }
+            if v.causality == Causality::Input && v.initial.is_some() {
+                return bad("an input must not have `initial`");
+            }
+            if v.depends_on.is_some() != (v.causality == Causality::CalculatedParameter) {
+                return bad("depends_on is given exactly for calculated parameters");
+            }
+        }
+        for v in &self.variable {
+            for d in v.depends_on.iter().flatten() {
+                let known = self.variable.iter().any(|k| {
+                    &k.name == d && matches!(k.causality, Causality::Input | Causality::Parameter)
+                });
+                if !known {
+                    return Err(format!(
+                        "variables.toml: variable {}: depends on {d}, which is no input or parameter",
+                        v.name
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}

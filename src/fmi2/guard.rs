@@ -1,0 +1,137 @@
+//! The checks every exported function makes before it touches an instance: a NULL
+//! component, the state machine, and panics (caught, answered with fmi2Fatal).
+
+use super::instance::{Instance, ModelState};
+use fmi_sys::fmi2::*;
+use std::cell::{Cell, RefCell};
+use std::panic::{self, AssertUnwindSafe};
+
+thread_local! {
+    static INSIDE_FMU_CALL: Cell<bool> = const { Cell::new(false) };
+    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// The default panic hook prints to stderr, which an FMU must not do. This hook keeps
+/// the message of a panic inside an FMI call for the instance's logger, and hands any
+/// other panic (a host that links this crate as a library) to the previous hook.
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = panic::take_hook();
+        panic::set_hook(Box::new(move |info| {
+            if INSIDE_FMU_CALL.with(Cell::get) {
+                PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Runs `body`, turning a panic into `Err(message)`.
+pub fn catch<T>(body: impl FnOnce() -> T) -> Result<T, String> {
+    install_panic_hook();
+    let outer = INSIDE_FMU_CALL.with(|f| f.replace(true));
+    let result = panic::catch_unwind(AssertUnwindSafe(body));
+    INSIDE_FMU_CALL.with(|f| f.set(outer));
+    result.map_err(|_| {
+        PANIC_MESSAGE
+            .with(|m| m.borrow_mut().take())
+            .unwrap_or_else(|| "panic without a message".to_owned())
+    })
+}
+
+/// The states of the FMI 2.0 standard in which a function may be called.
+pub type Allowed = &'static [ModelState];
+
+use ModelState::*;
+pub const ANY_BUT_FATAL: Allowed = &[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
+pub const SETUP: Allowed = &[Instantiated];
+pub const INIT: Allowed = &[InitializationMode];
+pub const STEPPING: Allowed = &[StepComplete];
+pub const SET_VALUES: Allowed = &[Instantiated, InitializationMode, StepComplete];
+pub const GET_VALUES: Allowed = &[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
+pub const TERMINATE: Allowed = &[StepComplete, StepFailed];
+pub const STATUS: Allowed = &[StepComplete, StepFailed, Terminated];
+
+/// The instance behind `c`, checked: NULL is answered with fmi2Error (there is no logger
+/// to tell), a call in a state the standard does not allow with fmi2Error and a message
+/// naming the function and the state (nothing changes); a panic in `body` makes the
+/// instance fatal and answers fmi2Fatal with its message.
+///
+/// # Safety
+/// `c` is NULL or a component returned by fmi2Instantiate and not yet freed.
+pub unsafe fn with_instance(
+    c: fmi2Component,
+    function: &str,
+    allowed: Allowed,
+    body: impl FnOnce(&mut Instance) -> fmi2Status,
+) -> fmi2Status {
+    if c.is_null() {
+        return fmi2Status_fmi2Error;
+    }
+    let instance = unsafe { &mut *(c as *mut Instance) };
+    if !allowed.contains(&instance.state) {
+        instance.error(&format!(
+            "{function}: not allowed in state {}",
+            instance.state.name()
+        ));
+        return fmi2Status_fmi2Error;
+    }
+    instance.trace(function);
+    let instance_ptr = c as *mut Instance;
+    match catch(|| body(unsafe { &mut *instance_ptr })) {
+        Ok(status) => status,
+        Err(message) => {
+            let instance = unsafe { &mut *instance_ptr };
+            instance.state = ModelState::Fatal;
+            instance.error(&format!("{function}: internal error: {message}"));
+            fmi2Status_fmi2Fatal
+        }
+    }
+}
+
+/// Logs `message` as an error of `function` and answers fmi2Error.
+pub fn refuse(instance: &Instance, function: &str, message: &str) -> fmi2Status {
+    instance.error(&format!("{function}: {message}"));
+    fmi2Status_fmi2Error
+}
+
+/// `n` elements at `ptr` as a slice; NULL is allowed only for `n == 0`.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `n` valid elements.
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if ptr.is_null() {
+        None
+    } else {
+        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
+    }
+}
+
+/// # Safety
+/// A non-NULL `ptr` points to `n` writable elements.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if ptr.is_null() {
+        None
+    } else {
+        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+    }
+}

@@ -1,0 +1,58 @@
+//! PI step-size control (Gustafsson; in the form of Hairer & Wanner's DOPRI5).
+
+/// Gains and limits of the controller. The defaults are tuned on the gear model
+/// (see docs/decisions.md, "ODE integrator").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controller {
+    /// Fraction of the optimal step actually proposed.
+    pub safety: f64,
+    /// Weight of the previous step's error (the "I" part); 0 gives the classical
+    /// controller.
+    pub beta: f64,
+    /// Largest decrease and increase of the step in one go.
+    pub shrink_limit: f64,
+    pub grow_limit: f64,
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Controller {
+            safety: 0.9,
+            beta: 0.04,
+            shrink_limit: 0.2,
+            grow_limit: 10.0,
+        }
+    }
+}
+
+/// The smallest error the controller remembers: keeps the I part bounded after a step
+/// that was far more accurate than needed.
+const ERR_FLOOR: f64 = 1e-4;
+
+impl Controller {
+    fn alpha(&self) -> f64 {
+        // Exponent of the current error: 1/(order + 1) minus the share given to beta.
+        0.2 - 0.75 * self.beta
+    }
+
+    /// Next step after an accepted step of size `h` with scaled error `err` (<= 1);
+    /// `err_prev` is the error of the previous accepted step, updated here.
+    /// After a rejection the step may not grow.
+    pub fn accepted(&self, h: f64, err: f64, err_prev: &mut f64, after_reject: bool) -> f64 {
+        let err = err.max(ERR_FLOOR);
+        let gain = self.safety * err.powf(-self.alpha()) * err_prev.powf(self.beta);
+        let gain = gain.clamp(self.shrink_limit, self.grow_limit);
+        *err_prev = err;
+        if after_reject {
+            h * gain.min(1.0)
+        } else {
+            h * gain
+        }
+    }
+
+    /// Next attempt after a rejected step of size `h` with scaled error `err` (> 1).
+    pub fn rejected(&self, h: f64, err: f64) -> f64 {
+        let gain = self.safety * err.powf(-self.alpha());
+        h * gain.max(self.shrink_limit)
+    }
+}

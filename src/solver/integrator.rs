@@ -1,0 +1,625 @@
+//! The stepping loop: Dormand-Prince steps under PI control, ended exactly at requested
+//! times and at located events.
+
+use super::control::Controller;
+use super::dense::StepData;
+use super::events::{locate, Event};
+use super::state::{SolverState, Stats};
+use super::tableau::*;
+use super::{OdeSystem, Settings, SolverError, MAX_EVENTS};
+
+/// Width of an event's time bracket, in units of the step it was found in; the floor
+/// of a few ulps of t applies when that is finer than floating point can resolve.
+const EVENT_WIDTH: f64 = 1e-12;
+/// A step that would end within this fraction of its length before the requested time
+/// is stretched to it, so that no sliver of a step is left over.
+const STRETCH: f64 = 0.01;
+
+#[derive(Clone, Debug)]
+pub struct Integrator<const N: usize> {
+    settings: Settings<N>,
+    controller: Controller,
+    /// 1 / (rtol * scale[i]).
+    inv_tol: [f64; N],
+    t: f64,
+    y: [f64; N],
+    /// rhs(t, y), reused as the first stage (FSAL) while `f_valid`.
+    f: [f64; N],
+    f_valid: bool,
+    h: f64,
+    err_prev: f64,
+    event_signs: Option<u32>,
+    stats: Stats,
+    // Stages of the step being tried: k2..k6, its end state and rhs there.
+    k: [[f64; N]; 5],
+    y_new: [f64; N],
+    f_new: [f64; N],
+    // The last accepted step, for `dense`: its start (the stages are still in `k`).
+    last_step: Option<(f64, f64)>,
+    y_old: [f64; N],
+    f_old: [f64; N],
+}
+
+/// How a step attempt was sized.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum StepKind {
+    /// The controller's step.
+    Natural,
+    /// Shortened (or stretched) to end at the requested time.
+    ToEnd,
+    /// Shortened to end at the located events `mask` (bit k: event k). `refined`: the
+    /// location came from a step that ended near the events, accurate to round-off.
+    ToEvent { mask: u32, refined: bool },
+    /// A short step just across events that the previous step fell short of.
+    Probe,
+}
+
+/// Where the next attempt goes when it is not the controller's choice.
+#[derive(Clone, Copy, Debug)]
+enum Aim {
+    Event { t: f64, mask: u32, refined: bool },
+    Probe { h: f64 },
+}
+
+impl<const N: usize> Integrator<N> {
+    /// An integrator at (t0, y0); the first step size is chosen at the first advance.
+    pub fn new(settings: Settings<N>, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
+        settings.validate()?;
+        let state = SolverState {
+            t: t0,
+            y: y0,
+            dydt: None,
+            h: 0.0,
+            err_prev: 1e-4,
+            event_signs: None,
+            stats: Stats::default(),
+        };
+        state.check().map_err(SolverError::BadState)?;
+        let mut inv_tol = [0.0; N];
+        for (inv, s) in inv_tol.iter_mut().zip(settings.scale.iter()) {
+            *inv = 1.0 / (settings.rtol * s);
+        }
+        Ok(Integrator {
+            settings,
+            controller: Controller::default(),
+            inv_tol,
+            t: t0,
+            y: y0,
+            f: [0.0; N],
+            f_valid: false,
+            h: 0.0,
+            err_prev: state.err_prev,
+            event_signs: None,
+            stats: Stats::default(),
+            k: [[0.0; N]; 5],
+            y_new: [0.0; N],
+            f_new: [0.0; N],
+            last_step: None,
+            y_old: [0.0; N],
+            f_old: [0.0; N],
+        })
+    }
+
+    /// Replaces the step-size controller's gains (for tuning studies).
+    pub fn with_controller(mut self, controller: Controller) -> Self {
+        self.controller = controller;
+        self
+    }
+
+    pub fn settings(&self) -> &Settings<N> {
+        &self.settings
+    }
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+    /// The step size the next attempt will start from (0 before the first step).
+    pub fn step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// To be called when the system's right-hand side changed (new inputs): the stored
+    /// derivative is evaluated again at the next advance.
+    pub fn system_changed(&mut self) {
+        self.f_valid = false;
+    }
+
+    pub fn state(&self) -> SolverState<N> {
+        SolverState {
+            t: self.t,
+            y: self.y,
+            dydt: if self.f_valid { Some(self.f) } else { None },
+            h: self.h,
+            err_prev: self.err_prev,
+            event_signs: self.event_signs,
+            stats: self.stats,
+        }
+    }
+
+    /// Continues from `state` (refused, and nothing changes, if it is unusable).
+    pub fn set_state(&mut self, state: &SolverState<N>) -> Result<(), SolverError> {
+        state.check().map_err(SolverError::BadState)?;
+        self.t = state.t;
+        self.y = state.y;
+        self.h = state.h;
+        self.err_prev = state.err_prev;
+        self.event_signs = state.event_signs;
+        self.stats = state.stats;
+        self.f_valid = state.dydt.is_some();
+        self.f = state.dydt.unwrap_or([0.0; N]);
+        self.last_step = None;
+        Ok(())
+    }
+
+    /// The state at `t` within the last accepted step, from the continuous extension;
+    /// `None` outside it or when there is no such step (after `set_state`).
+    pub fn dense(&self, t: f64) -> Option<[f64; N]> {
+        let (t0, h) = self.last_step?;
+        if !(t >= t0 && t <= self.t) {
+            return None;
+        }
+        Some(
+            self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f)
+                .eval(t),
+        )
+    }
+
+    fn step_data<'a>(
+        &'a self,
+        t0: f64,
+        h: f64,
+        y0: &'a [f64; N],
+        f0: &'a [f64; N],
+        y1: &'a [f64; N],
+        f1: &'a [f64; N],
+    ) -> StepData<'a, N> {
+        StepData {
+            t0,
+            h,
+            y0,
+            y1,
+            f0,
+            f1,
+            stages: [&self.k[1], &self.k[2], &self.k[3], &self.k[4]],
+        }
+    }
+
+    /// Integrates to exactly `t_end`, calling `on_event` at each located event (with the
+    /// state there). On error the integrator stays at its last accepted step.
+    pub fn advance_to<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        on_event: &mut impl FnMut(&Event, &[f64; N]),
+    ) -> Result<(), SolverError> {
+        if !(t_end.is_finite() && t_end >= self.t) {
+            return Err(SolverError::BadTime { t: self.t, t_end });
+        }
+        if S::N_EVENTS > MAX_EVENTS {
+            return Err(SolverError::Settings {
+                field: "N_EVENTS",
+                message: format!(
+                    "the system has {} events, at most {MAX_EVENTS}",
+                    S::N_EVENTS
+                ),
+            });
+        }
+        if t_end == self.t {
+            return Ok(());
+        }
+        if !self.f_valid {
+            sys.rhs(self.t, &self.y, &mut self.f);
+            self.stats.rhs_evals += 1;
+            if !all_finite(&self.f) {
+                return Err(SolverError::NonFinite { t: self.t });
+            }
+            self.f_valid = true;
+        }
+        let mut g_now = [0.0; MAX_EVENTS];
+        let n_events = S::N_EVENTS;
+        if self.event_signs.is_none() {
+            sys.events(self.t, &self.y, &mut g_now[..n_events]);
+            self.event_signs = Some(sign_bits(&g_now[..n_events]));
+        }
+        if self.h == 0.0 {
+            self.h = self.initial_step(sys, t_end);
+        }
+        let h_at_start = self.h;
+        let mut attempts = 0u64;
+        let mut after_reject = false;
+        let mut aim: Option<Aim> = None;
+        let mut g_new = [0.0; MAX_EVENTS];
+
+        while self.t < t_end {
+            attempts += 1;
+            let limit = self.settings.max_steps_per_call;
+            if limit > 0 && attempts > limit {
+                let e = SolverError::TooManySteps {
+                    t: self.t,
+                    steps: limit,
+                };
+                return Err(self.fail(h_at_start, e));
+            }
+            if self.settings.h_max > 0.0 {
+                self.h = self.h.min(self.settings.h_max);
+            }
+            let (h, t1, kind) = match aim.take() {
+                Some(Aim::Event { t, mask, refined }) => {
+                    (t - self.t, t, StepKind::ToEvent { mask, refined })
+                }
+                Some(Aim::Probe { h }) if self.t + h < t_end && h < self.h => {
+                    (h, self.t + h, StepKind::Probe)
+                }
+                _ if self.t + (1.0 + STRETCH) * self.h >= t_end => {
+                    (t_end - self.t, t_end, StepKind::ToEnd)
+                }
+                _ => (self.h, self.t + self.h, StepKind::Natural),
+            };
+            if t1 <= self.t {
+                // The step is below the resolution of t: no progress is possible.
+                let e = SolverError::StepTooSmall {
+                    t: self.t,
+                    h,
+                    h_min: self.settings.h_min,
+                };
+                return Err(self.fail(h_at_start, e));
+            }
+            let err = self.try_step(sys, h, t1);
+
+            if !(err.is_finite() && all_finite(&self.y_new)) {
+                self.stats.rejected += 1;
+                after_reject = true;
+                self.h = h.min(self.h) * 0.1;
+                if self.h < self.settings.h_min.max(f64::MIN_POSITIVE) {
+                    return Err(self.fail(h_at_start, SolverError::NonFinite { t: self.t }));
+                }
+                continue;
+            }
+            // The events that changed sign over this attempt.
+            let crossed = if n_events > 0 {
+                sys.events(t1, &self.y_new, &mut g_new[..n_events]);
+                let signs = self.event_signs.unwrap_or(0);
+                (sign_bits(&g_new[..n_events]) ^ signs) & low_bits(n_events)
+            } else {
+                0
+            };
+            let (expected, refined) = match kind {
+                StepKind::ToEvent { mask, refined } => (mask, refined),
+                _ => (0, false),
+            };
+            // A step that ends next to its events locates them to round-off.
+            let ends_near = matches!(kind, StepKind::Probe | StepKind::ToEvent { .. });
+
+            if err > 1.0 {
+                self.stats.rejected += 1;
+                after_reject = true;
+                let shrunk = self.controller.rejected(h, err).min(self.h);
+                if crossed != 0 {
+                    // Most rejections next to a contact come from the kink inside the
+                    // step: a step to the (roughly) located event is smooth.
+                    if let Located::Inside(t, mask) = self.locate_first(sys, h, t1, crossed, &g_new)
+                    {
+                        if t - self.t <= shrunk {
+                            aim = Some(Aim::Event {
+                                t,
+                                mask,
+                                refined: false,
+                            });
+                            continue;
+                        }
+                    }
+                }
+                let h_min = self.settings.h_min;
+                if shrunk < h_min && kind == StepKind::Natural {
+                    let e = SolverError::StepTooSmall {
+                        t: self.t,
+                        h: shrunk,
+                        h_min,
+                    };
+                    return Err(self.fail(h_at_start, e));
+                }
+                // A shortened step may legitimately be below h_min; the natural step that
+                // follows it is held to the rule.
+                self.h = shrunk.max(h_min);
+                continue;
+            }
+
+            let mut fired = 0u32;
+            let mut missed = 0u32;
+            // Events to locate in this step: all that changed sign, except those that a
+            // refined step was aimed at (they are at its end, whatever round-off says).
+            let to_locate = if refined {
+                crossed & !expected
+            } else {
+                crossed
+            };
+            if to_locate != 0 {
+                match self.locate_first(sys, h, t1, to_locate, &g_new) {
+                    Located::AtStart(mask) => {
+                        // Within round-off of the current point: it happens here, and
+                        // the step is tried again from the new side.
+                        self.fire(mask, on_event);
+                        continue;
+                    }
+                    Located::Inside(t, mask) => {
+                        aim = Some(Aim::Event {
+                            t,
+                            mask,
+                            refined: ends_near,
+                        });
+                        continue;
+                    }
+                    Located::AtEnd(mask) => fired = mask,
+                }
+            }
+            if refined {
+                fired |= expected;
+            } else {
+                // Aimed at events it fell short of.
+                missed = expected & !crossed;
+            }
+
+            // Accept.
+            self.y_old = self.y;
+            self.f_old = self.f;
+            self.last_step = Some((self.t, h));
+            self.t = t1;
+            self.y = self.y_new;
+            self.f = self.f_new;
+            self.stats.steps += 1;
+            if kind == StepKind::Natural {
+                self.h = self
+                    .controller
+                    .accepted(h, err, &mut self.err_prev, after_reject);
+            }
+            after_reject = false;
+            if fired != 0 {
+                self.fire(fired, on_event);
+            }
+            if missed != 0 {
+                // The dense output of a step across a kink places the root only as well
+                // as a polynomial fits the kink: this step ended just short of it. A
+                // short step across it locates it to round-off.
+                aim = self
+                    .probe_length(sys, missed, &g_new)
+                    .map(|h| Aim::Probe { h });
+            }
+        }
+        Ok(())
+    }
+
+    /// A step length that should just cross the events `missed` (their values at the
+    /// current point in `g_now`): twice the linear extrapolation to their zeros, from
+    /// their slopes on the last step's dense output.
+    fn probe_length<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        missed: u32,
+        g_now: &[f64; MAX_EVENTS],
+    ) -> Option<f64> {
+        let (_, h) = self.last_step?;
+        let dt = 1e-3 * h;
+        let mut g_before = [0.0; MAX_EVENTS];
+        sys.events(
+            self.t - dt,
+            &self.dense(self.t - dt)?,
+            &mut g_before[..S::N_EVENTS],
+        );
+        let floor = 4.0 * f64::EPSILON * self.t.abs();
+        (0..S::N_EVENTS)
+            .filter(|k| missed & (1 << k) != 0)
+            .map(|k| {
+                let slope = (g_now[k] - g_before[k]) / dt;
+                -g_now[k] / slope
+            })
+            .filter(|rest| rest.is_finite() && *rest >= 0.0)
+            .map(|rest| 2.0 * rest + floor)
+            .reduce(f64::min)
+    }
+
+    /// Leaves the integrator at its last accepted step with the step size it had then.
+    fn fail(&mut self, h_at_start: f64, e: SolverError) -> SolverError {
+        self.h = h_at_start;
+        e
+    }
+
+    /// Flips the remembered signs of the events in `mask` and reports them at the
+    /// current point.
+    fn fire(&mut self, mask: u32, on_event: &mut impl FnMut(&Event, &[f64; N])) {
+        let signs = self.event_signs.unwrap_or(0);
+        self.event_signs = Some(signs ^ mask);
+        for index in (0..MAX_EVENTS).filter(|k| mask & (1 << k) != 0) {
+            let rising = signs & (1 << index) == 0;
+            self.stats.events += 1;
+            on_event(
+                &Event {
+                    time: self.t,
+                    index,
+                    rising,
+                },
+                &self.y,
+            );
+        }
+    }
+
+    /// One Dormand-Prince step of size h from (t, y) to t1 (= t + h up to round-off):
+    /// stages into `k`, the result into `y_new`, `f_new`. Returns the scaled RMS error.
+    fn try_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) -> f64 {
+        let (t, y, k1) = (self.t, &self.y, &self.f);
+        let mut tmp = [0.0; N];
+        let [k2, k3, k4, k5, k6] = &mut self.k;
+        for i in 0..N {
+            tmp[i] = y[i] + h * A21 * k1[i];
+        }
+        sys.rhs(t + C2 * h, &tmp, k2);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        sys.rhs(t + C3 * h, &tmp, k3);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        sys.rhs(t + C4 * h, &tmp, k4);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        sys.rhs(t + C5 * h, &tmp, k5);
+        for i in 0..N {
+            tmp[i] =
+                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        sys.rhs(t1, &tmp, k6);
+        for i in 0..N {
+            self.y_new[i] =
+                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        sys.rhs(t1, &self.y_new, &mut self.f_new);
+        self.stats.rhs_evals += 6;
+        let mut sum = 0.0;
+        for i in 0..N {
+            let e = h
+                * (E1 * k1[i]
+                    + E3 * k3[i]
+                    + E4 * k4[i]
+                    + E5 * k5[i]
+                    + E6 * k6[i]
+                    + E7 * self.f_new[i]);
+            let scaled = e * self.inv_tol[i];
+            sum += scaled * scaled;
+        }
+        (sum / N as f64).sqrt()
+    }
+
+    /// Locates the earliest of the `crossed` events on the dense output of the step just
+    /// tried (t -> t1), with the events whose brackets overlap it.
+    fn locate_first<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        h: f64,
+        t1: f64,
+        crossed: u32,
+        g_end: &[f64; MAX_EVENTS],
+    ) -> Located {
+        let n_events = S::N_EVENTS;
+        let signs = self.event_signs.unwrap_or(0);
+        let step = self.step_data(self.t, h, &self.y, &self.f, &self.y_new, &self.f_new);
+        let width = (EVENT_WIDTH * h).max(4.0 * f64::EPSILON * self.t.abs().max(t1.abs()));
+        let mut g_start = [0.0; MAX_EVENTS];
+        sys.events(self.t, &self.y, &mut g_start[..n_events]);
+        let mut g = [0.0; MAX_EVENTS];
+        let mut brackets = [None; MAX_EVENTS];
+        for index in (0..n_events).filter(|k| crossed & (1 << k) != 0) {
+            let rising = signs & (1 << index) == 0;
+            let event_at = |t: f64| {
+                sys.events(t, &step.eval(t), &mut g[..n_events]);
+                g[index]
+            };
+            brackets[index] = Some(locate(
+                event_at,
+                rising,
+                self.t,
+                g_start[index],
+                t1,
+                g_end[index],
+                width,
+            ));
+        }
+        let first = brackets
+            .iter()
+            .flatten()
+            .map(|b| b.hi)
+            .fold(f64::INFINITY, f64::min);
+        let mut mask = 0u32;
+        for (index, b) in brackets.iter().enumerate() {
+            if let Some(b) = b {
+                if b.lo <= first {
+                    mask |= 1 << index;
+                }
+            }
+        }
+        if first - self.t <= width {
+            Located::AtStart(mask)
+        } else if t1 - first <= width {
+            Located::AtEnd(mask)
+        } else {
+            Located::Inside(first, mask)
+        }
+    }
+
+    /// Hairer & Wanner's starting step: an explicit Euler guess refined by the second
+    /// derivative, in the scaled norm (one extra rhs evaluation).
+    fn initial_step<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> f64 {
+        let norm = |v: &[f64; N]| {
+            let s: f64 = v
+                .iter()
+                .zip(self.inv_tol.iter())
+                .map(|(x, w)| (x * w) * (x * w))
+                .sum();
+            (s / N as f64).sqrt()
+        };
+        let span = t_end - self.t;
+        let d0 = norm(&self.y);
+        let d1 = norm(&self.f);
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6 * span
+        } else {
+            0.01 * d0 / d1
+        };
+        if self.settings.h_max > 0.0 {
+            h0 = h0.min(self.settings.h_max);
+        }
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = self.y[i] + h0 * self.f[i];
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(self.t + h0, &y1, &mut f1);
+        self.stats.rhs_evals += 1;
+        let mut diff = [0.0; N];
+        for i in 0..N {
+            diff[i] = f1[i] - self.f[i];
+        }
+        let d2 = norm(&diff) / h0;
+        let curvature = d1.max(d2);
+        let h1 = if curvature.is_finite() && curvature > 1e-15 {
+            (0.01 / curvature).powf(0.2)
+        } else {
+            (h0 * 1e-3).max(1e-6 * span)
+        };
+        let mut h = (100.0 * h0).min(h1);
+        if self.settings.h_max > 0.0 {
+            h = h.min(self.settings.h_max);
+        }
+        h.max(self.settings.h_min)
+    }
+}
+
+enum Located {
+    AtStart(u32),
+    Inside(f64, u32),
+    AtEnd(u32),
+}
+
+fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn sign_bits(g: &[f64]) -> u32 {
+    g.iter().enumerate().fold(
+        0,
+        |bits, (k, v)| if *v > 0.0 { bits | (1 << k) } else { bits },
+    )
+}
+
+fn low_bits(n: usize) -> u32 {
+    if n >= 32 {
+        u32::MAX
+    } else {
+        (1u32 << n) - 1
+    }
+}

@@ -1,0 +1,30 @@
+"""`fmpy.simulate_fmu(fmu)` with nothing but the FMU's DefaultExperiment."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+
+def test_default_experiment_runs_with_finite_outputs(fmu_path, model_description):
+    experiment = model_description.defaultExperiment
+    assert experiment is not None
+    assert experiment.stopTime is not None and experiment.stepSize is not None
+
+    result = simulate_fmu(fmu_path)
+
+    assert result["time"][0] == experiment.startTime
+    assert result["time"][-1] == pytest.approx(experiment.stopTime, rel=1e-12)
+    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    assert set(outputs) <= set(result.dtype.names)
+    for name in outputs:
+        assert np.all(np.isfinite(result[name])), name
+
+    # Balanced torques (300 N m and 900 N m = 300 N m x R_b / r_b): in steady rolling the
+    # pinion's mean torque balance holds, so each helix carries on average its static
+    # force F_st and the mean dynamic factor is 1.
+    second_half = result["time"] >= experiment.startTime + 0.5 * (experiment.stopTime - experiment.startTime)
+    for side in ["left", "right"]:
+        kv = result[f"mesh.{side}.Kv"][second_half]
+        assert np.mean(kv) == pytest.approx(1.0, abs=1e-2), side
+        # The paper's case vibrates: the time-varying stiffness makes the force ripple.
+        assert np.max(kv) - np.min(kv) > 0.05, side

@@ -1,0 +1,68 @@
+"""examples/drivetrain.py, run briefly: a short run-up through the mesh resonance."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "drivetrain.py"
+START_RPM = 6000.0
+DURATION = 0.5
+
+
+@pytest.fixture(scope="module")
+def drivetrain():
+    spec = importlib.util.spec_from_file_location("drivetrain", EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def run(drivetrain, fmu_path, work_dir):
+    out = work_dir / "drivetrain"
+    summary = drivetrain.main(
+        ["--fmu", fmu_path, "--out", str(out), "--start-rpm", str(START_RPM), "--duration", str(DURATION)]
+    )
+    data = np.genfromtxt(out / "drivetrain.csv", delimiter=",", names=True, deletechars="")
+    return summary, data, out
+
+
+def test_outputs_written(run):
+    summary, data, out = run
+    with open(out / "summary.json") as f:
+        assert json.load(f) == pytest.approx(summary)
+    for name in ["drivetrain_time.png", "drivetrain_speed.png"]:
+        png = (out / name).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n"
+        assert len(png) > 20_000, name
+    # One row per communication point, 1e-4 s apart.
+    assert len(data) == round(DURATION / 1e-4) + 1
+    assert data["time"][-1] == pytest.approx(DURATION, rel=1e-12)
+
+
+def test_torques_follow_the_characteristics(run, drivetrain):
+    _, data, _ = run
+    motor, load = drivetrain.Motor(), drivetrain.Load()
+    np.testing.assert_allclose(data["motorTorque"], motor.torque(data["pinion.w"]), rtol=1e-15)
+    np.testing.assert_allclose(data["loadTorque"], load.torque(data["gear.w"]), rtol=1e-15)
+
+
+def test_speed_gain_is_the_impulse_of_the_net_torque(run):
+    """The FMU's speed change over the run equals the impulse of the coupled torques over
+    the reduced inertia (MODEL.md section 4), whatever the vibration on the way."""
+    summary, _, _ = run
+    assert summary["start_rpm"] == pytest.approx(START_RPM, rel=1e-3)
+    gain = summary["end_rpm"] - summary["start_rpm"]
+    assert gain > 0
+    # pinion.w carries the mesh vibration on top of the rigid rolling: its end value is
+    # off by the ripple amplitude, about 1 % of this gain or less.
+    assert gain == pytest.approx(summary["rigid_body_speed_gain_rpm"], rel=2e-2)
+
+
+def test_resonance_is_passed(run):
+    summary, _, _ = run
+    assert summary["resonance_rpm"] == pytest.approx(6895, rel=1e-3)
+    assert summary["start_rpm"] < summary["resonance_rpm"] < summary["end_rpm"]
