@@ -6,6 +6,8 @@ use crate::model::{
 };
 use crate::solver::{Event, Integrator, Settings, SolverState};
 
+mod continuation;
+
 /// Counters of the integrator since the start.
 pub use crate::solver::Stats;
 

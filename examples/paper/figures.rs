@@ -22,7 +22,13 @@ const FONT: &str = "sans-serif";
 const POINCARE: RGBColor = RGBColor(200, 30, 30);
 const HARMONIC_MARK: RGBColor = RGBColor(230, 120, 0);
 const LEFT: RGBColor = RGBColor(20, 80, 180);
-const RIGHT: RGBColor = RGBColor(0, 150, 90);
+const RIGHT: RGBColor = RGBColor(240, 140, 0);
+const LOSS: RGBColor = RGBColor(255, 215, 215);
+const BACK: RGBColor = RGBColor(215, 200, 255);
+
+fn rpm(case: &crate::importer::Case) -> f64 {
+    case.speed * 60.0 / (2.0 * std::f64::consts::PI)
+}
 
 /// ab_glyph draws with fonts registered here, so no system font library is needed.
 pub fn register_fonts() -> Result<(), String> {
@@ -53,6 +59,17 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     (lo - 0.06 * span)..(hi + 0.06 * span)
 }
 
+/// Tick labels with as many decimals as the axis span needs, and never "-0".
+fn tick(value: f64, span: f64) -> String {
+    let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 8.0) as usize;
+    let text = format!("{value:.decimals$}");
+    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text
+    }
+}
+
 fn scaled(range: &Range<f64>, factor: f64) -> Range<f64> {
     let (a, b) = (range.start * factor, range.end * factor);
     a.min(b)..a.max(b)
@@ -64,6 +81,14 @@ fn linear_panel<'a, 'b>(
     axes: &Axes,
     draw: impl FnOnce(&mut Panel<'a, 'b>) -> Outcome,
 ) -> Outcome {
+    let (sx, sy) = (scaled(&axes.x, axes.x_si.0), scaled(&axes.y, axes.y_si.0));
+    let spans = [axes.x.end - axes.x.start, axes.y.end - axes.y.start, sx.end - sx.start, sy.end - sy.start];
+    let formats: [Box<dyn Fn(&f64) -> String>; 4] = [
+        Box::new(move |v| tick(*v, spans[0])),
+        Box::new(move |v| tick(*v, spans[1])),
+        Box::new(move |v| tick(*v, spans[2])),
+        Box::new(move |v| tick(*v, spans[3])),
+    ];
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FONT, 24).into_font().style(FontStyle::Bold))
         .margin(12)
@@ -72,9 +97,11 @@ fn linear_panel<'a, 'b>(
         .top_x_label_area_size(48)
         .right_y_label_area_size(78)
         .build_cartesian_2d(axes.x.clone(), axes.y.clone())?
-        .set_secondary_coord(scaled(&axes.x, axes.x_si.0), scaled(&axes.y, axes.y_si.0));
+        .set_secondary_coord(sx, sy);
     chart
         .configure_mesh()
+        .x_label_formatter(&formats[0])
+        .y_label_formatter(&formats[1])
         .x_desc(axes.x_desc.as_str())
         .y_desc(axes.y_desc.as_str())
         .label_style((FONT, 16))
@@ -85,6 +112,8 @@ fn linear_panel<'a, 'b>(
         .draw()?;
     chart
         .configure_secondary_axes()
+        .x_label_formatter(&formats[2])
+        .y_label_formatter(&formats[3])
         .x_desc(axes.x_si.1.as_str())
         .y_desc(axes.y_si.1.as_str())
         .label_style((FONT, 15).into_font().color(&RGBColor(90, 90, 90)))
@@ -122,7 +151,8 @@ pub fn coordinate_figure(
     let (header, body) = root.split_vertically(64);
     header.draw(&Text::new(
         format!(
-            "Figure {figure}: {title} (p{paper_index} = {coordinate} / b_n), paper case, 5000 rpm"
+            "Figure {figure}: {title} (p{paper_index} = {coordinate} / b_n), paper case, {:.0} rpm",
+            rpm(&case)
         ),
         (24, 16),
         (FONT, 30).into_font().style(FontStyle::Bold),
@@ -305,7 +335,10 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
     root.fill(&WHITE)?;
     let (header, body) = root.split_vertically(64);
     header.draw(&Text::new(
-        format!("Mesh forces and dynamic factor over {periods} mesh periods, paper case, 5000 rpm"),
+        format!(
+            "Mesh forces and dynamic factor over {periods} mesh periods, paper case, {:.0} rpm",
+            rpm(&case)
+        ),
         (24, 16),
         (FONT, 30).into_font().style(FontStyle::Bold),
     ))?;
@@ -325,34 +358,33 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
             .chain([0.0, 1.0]),
     );
 
+    // The worse of the two helices' states over each sample interval: back side, then
+    // separated; drive-side contact is left white.
+    let worst = |i: usize| contact.iter().map(|c| c[i].round() as i32).min().unwrap_or(1);
     let shade = |c: &mut Panel, y: &Range<f64>| -> Outcome {
-        for (h, state) in contact.iter().enumerate() {
-            let color = if h == 0 { LEFT } else { RIGHT };
+        for (state, color, label) in [(0, LOSS, "teeth separated"), (-1, BACK, "back-side contact")] {
+            let spans: Vec<usize> = (0..n.saturating_sub(1)).filter(|&i| worst(i) == state).collect();
+            if spans.is_empty() {
+                continue;
+            }
             c.draw_series(
-                (0..n.saturating_sub(1))
-                    .filter(|&i| state[i].round() as i32 != 1)
-                    .map(|i| {
-                        Rectangle::new(
-                            [(cycles[i], y.start), (cycles[i + 1], y.end)],
-                            color.mix(0.12).filled(),
-                        )
-                    }),
-            )?;
+                spans
+                    .iter()
+                    .map(|&i| Rectangle::new([(cycles[i], y.start), (cycles[i + 1], y.end)], color.filled())),
+            )?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], color.filled()));
         }
         Ok(())
     };
+    // Symmetric halves give identical curves: the right helix is dashed on top of the left.
     let curves = |c: &mut Panel, data: &[&[f64]; 2], what: &str| -> Outcome {
-        for (h, (series, color)) in data.iter().zip([LEFT, RIGHT]).enumerate() {
-            let side = if h == 0 { "left" } else { "right" };
-            c.draw_series(LineSeries::new(
-                (0..n).map(|i| (cycles[i], series[i])),
-                color.stroke_width(3),
-            ))?
-            .label(format!("{what}, {side} helix"))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
-            });
-        }
+        c.draw_series(LineSeries::new((0..n).map(|i| (cycles[i], data[0][i])), LEFT.stroke_width(4)))?
+            .label(format!("{what}, left helix"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LEFT.stroke_width(4)));
+        c.draw_series(DashedLineSeries::new((0..n).map(|i| (cycles[i], data[1][i])), 10, 7, RIGHT.stroke_width(2)))?
+            .label(format!("{what}, right helix"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RIGHT.stroke_width(2)));
         Ok(())
     };
     let axes = Axes {
@@ -365,7 +397,7 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
     };
     linear_panel(
         &upper,
-        "(a) normal mesh forces F_l, F_r (shaded: teeth not in drive-side contact)",
+        "(a) normal mesh forces F_l, F_r",
         &axes,
         |c| {
             shade(c, &axes.y)?;

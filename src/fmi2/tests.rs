@@ -63,3 +63,28 @@ fn resource_locations_are_file_uris() {
         .unwrap_err()
         .contains("%-escape"));
 }
+
+/// A panic inside an export is caught: the call answers fmi2Fatal, the instance is
+/// fatal and refuses further calls.
+#[test]
+fn panic_becomes_fatal() {
+    use super::guard::{with_instance, ANY_BUT_FATAL};
+    use super::instance::{Instance, ModelState};
+    use fmi_sys::fmi2::*;
+    let instance = Instance::new(c"unit".to_owned(), None, None, std::ptr::null_mut(), false);
+    let c = Box::into_raw(Box::new(instance)) as fmi2Component;
+    let status = unsafe { with_instance(c, "fmi2Test", ANY_BUT_FATAL, |_| panic!("boom")) };
+    assert_eq!(status, fmi2Status_fmi2Fatal);
+    let instance = unsafe { Box::from_raw(c as *mut Instance) };
+    assert_eq!(instance.state, ModelState::Fatal);
+    let c = Box::into_raw(instance) as fmi2Component;
+    let status = unsafe { with_instance(c, "fmi2Test", ANY_BUT_FATAL, |_| fmi2Status_fmi2OK) };
+    assert_eq!(status, fmi2Status_fmi2Error);
+    drop(unsafe { Box::from_raw(c as *mut Instance) });
+}
+
+#[test]
+fn caught_panic_keeps_its_message() {
+    let result: Result<(), String> = super::guard::catch(|| panic!("mesh went {}", "wrong"));
+    assert!(result.unwrap_err().contains("mesh went wrong"));
+}

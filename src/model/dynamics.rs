@@ -6,7 +6,7 @@
 //! options and the contact state, and at most one `sin` (or one `sin_cos` when the
 //! transmission error is active) and one `sqrt` (only when the stiffness varies) per helix.
 
-use super::mesh::{contact_state, dead_zone, HAND};
+use super::mesh::{self as trig, contact_state, dead_zone, HAND};
 use super::{
     BearingReactions, Geometry, HelixOutputs, MeshPhase, Outputs, ParamError, Params, Torques,
     N_DOF, N_STATES,
@@ -278,30 +278,64 @@ impl GearModel {
         s
     }
 
+    /// Mesh phase phi_i and its rate (MODEL.md section 3).
+    #[inline(always)]
+    fn phase(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> (f64, f64) {
+        let c = &self.coeffs;
+        if c.time_phase {
+            (c.w_h * t, c.w_h)
+        } else {
+            let th = PINION[i] + 2;
+            (c.z_p * y[th], c.z_p * y[N_DOF + th])
+        }
+    }
+
+    /// Stiffness k_i, transmission error e_i and its rate, from the phase.
+    #[inline(always)]
+    fn excitation(&self, i: usize, phi: f64, dphi: f64) -> (f64, f64, f64) {
+        let c = &self.coeffs;
+        let h = &c.helix[i];
+        if c.te {
+            self.excitation_sc(i, trig::sin_cos(phi), dphi)
+        } else if c.varying_k {
+            (c.k_mn + c.k_ma * trig::sin(phi + h.phi_k), h.e_m, 0.0)
+        } else {
+            (c.k_mn, h.e_m, 0.0)
+        }
+    }
+
+    /// As `excitation`, from sin and cos of the phase (shared by both helices in the time
+    /// phase): sin(phi + phi_k) and sin, cos(phi + phi_e) by the addition theorems.
+    #[inline(always)]
+    fn excitation_sc(&self, i: usize, (s, co): (f64, f64), dphi: f64) -> (f64, f64, f64) {
+        let c = &self.coeffs;
+        let h = &c.helix[i];
+        let sk = s * h.cos_k + co * h.sin_k;
+        if c.te {
+            let se = s * h.cos_e + co * h.sin_e;
+            let ce = co * h.cos_e - s * h.sin_e;
+            (c.k_mn + c.k_ma * sk, h.e_m + h.e_a * se, h.e_a * ce * dphi)
+        } else {
+            (c.k_mn + c.k_ma * sk, h.e_m, 0.0)
+        }
+    }
+
     /// The mesh of helix `i` (0 left, 1 right) at time `t` in state `y`.
     #[inline(always)]
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
+        let (phi, dphi) = self.phase(i, t, y);
+        let (k, e, de) = self.excitation(i, phi, dphi);
+        self.mesh_with(i, y, k, e, de)
+    }
+
+    /// The mesh of helix `i` given its stiffness and transmission error.
+    #[inline(always)]
+    fn mesh_with(&self, i: usize, y: &[f64; N_STATES], k: f64, e: f64, de: f64) -> MeshState {
         let c = &self.coeffs;
         let h = &c.helix[i];
         let p = PINION[i];
         let g = GEAR[i];
         let v = N_DOF;
-        let (phi, dphi) = if c.time_phase {
-            (c.w_h * t, c.w_h)
-        } else {
-            (c.z_p * y[p + 2], c.z_p * y[v + p + 2])
-        };
-        let (k, e, de) = if c.te {
-            let (s, co) = phi.sin_cos();
-            let sk = s * h.cos_k + co * h.sin_k;
-            let se = s * h.cos_e + co * h.sin_e;
-            let ce = co * h.cos_e - s * h.sin_e;
-            (c.k_mn + c.k_ma * sk, h.e_m + h.e_a * se, h.e_a * ce * dphi)
-        } else if c.varying_k {
-            (c.k_mn + c.k_ma * (phi + h.phi_k).sin(), h.e_m, 0.0)
-        } else {
-            (c.k_mn, h.e_m, 0.0)
-        };
         let damping = if c.varying_k { (c.cm * k).sqrt() } else { c.c0 };
         let u = y[p] + c.rb * y[p + 2] - y[g] - c.rb_g * y[g + 2];
         let du = y[v + p] + c.rb * y[v + p + 2] - y[v + g] - c.rb_g * y[v + g + 2];
@@ -313,15 +347,21 @@ impl GearModel {
         } else {
             0.0
         };
-        MeshState {
-            k,
-            c: damping,
-            e,
-            u,
-            delta,
-            rate,
-            f,
-            force,
+        MeshState { k, c: damping, e, u, delta, rate, f, force }
+    }
+
+    /// Normal mesh forces of both helices.
+    #[inline(always)]
+    fn forces(&self, t: f64, y: &[f64; N_STATES]) -> [f64; 2] {
+        let c = &self.coeffs;
+        if c.time_phase && (c.te || c.varying_k) {
+            // One sin_cos for both helices.
+            let sc = trig::sin_cos(c.w_h * t);
+            let (k0, e0, de0) = self.excitation_sc(0, sc, c.w_h);
+            let (k1, e1, de1) = self.excitation_sc(1, sc, c.w_h);
+            [self.mesh_with(0, y, k0, e0, de0).force, self.mesh_with(1, y, k1, e1, de1).force]
+        } else {
+            [self.mesh(0, t, y).force, self.mesh(1, t, y).force]
         }
     }
 
@@ -329,7 +369,7 @@ impl GearModel {
     #[inline]
     pub fn rhs(&self, t: f64, y: &[f64; N_STATES], torques: Torques, dy: &mut [f64; N_STATES]) {
         let c = &self.coeffs;
-        let forces = [self.mesh(0, t, y).force, self.mesh(1, t, y).force];
+        let forces = self.forces(t, y);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let tp = c.tp * torques.motor;

@@ -1,0 +1,69 @@
+//! Continuation of a running simulation under new parameters: the step from one point of
+//! a parameter sweep to the next, so that the next point starts on the attractor the
+//! previous one reached (which is what makes jumps and hysteresis visible).
+
+use super::{fingerprint, SimError, Simulation, H_MIN_PER_NATURAL_TIME};
+use crate::model::{GearModel, N_DOF, N_STATES};
+use crate::model::{GEAR, PINION};
+use crate::solver::{Integrator, Settings, SolverState};
+
+/// Index of the rotation of a half within its three coordinates (y, z, th).
+const ROTATION: usize = 2;
+
+impl Simulation {
+    /// A simulation that continues this one at the same time, with the same torques and
+    /// solver options, under `params` (validated; on error nothing is built).
+    ///
+    /// Every displacement and every vibratory velocity is kept; only the rigid rolling
+    /// changes: the pinion halves' angular velocities shift by the change of nominal speed
+    /// dOmega, the gear halves' by the change of the gear's rolling speed Omega r_b / R_b
+    /// (dOmega r_b / R_b when the geometry is unchanged). The integrator keeps its natural
+    /// step size, controller memory and counters, so a sweep's statistics add up.
+    pub fn continue_at(&self, params: crate::model::Params) -> Result<Simulation, SimError> {
+        let params_hash = fingerprint(&params);
+        let model = GearModel::new(params).map_err(SimError::Param)?;
+        let old_geometry = self.model.geometry();
+        let old_speed = self.model.params().speed;
+        let new_speed = model.params().speed;
+        let pinion_shift = new_speed - old_speed;
+        let gear_shift = new_speed * model.geometry().ratio() - old_speed * old_geometry.ratio();
+
+        let mut y: [f64; N_STATES] = *self.integrator.y();
+        for half in 0..2 {
+            y[N_DOF + PINION[half] + ROTATION] += pinion_shift;
+            y[N_DOF + GEAR[half] + ROTATION] += gear_shift;
+        }
+
+        let old = self.integrator.settings();
+        let settings = Settings {
+            rtol: old.rtol,
+            scale: model.state_scales(),
+            h_max: old.h_max,
+            h_min: H_MIN_PER_NATURAL_TIME / model.geometry().w_n,
+            max_steps_per_call: old.max_steps_per_call,
+        };
+        let t = self.time();
+        let mut integrator =
+            Integrator::new(settings, t, y).map_err(|e| SimError::Initial(e.to_string()))?;
+        let previous = self.integrator.state();
+        integrator
+            .set_state(&SolverState {
+                t,
+                y,
+                // The right-hand side changed with the parameters and the velocities.
+                dydt: None,
+                h: previous.h,
+                err_prev: previous.err_prev,
+                // The contact thresholds may have moved (b_n): evaluated afresh.
+                event_signs: None,
+                stats: previous.stats,
+            })
+            .map_err(|e| SimError::Initial(e.to_string()))?;
+        Ok(Simulation {
+            model,
+            integrator,
+            inputs: self.inputs,
+            params_hash,
+        })
+    }
+}
