@@ -44,7 +44,7 @@ fn bench_rhs(params: Params, n: usize) -> f64 {
     // Subtract the cost of the loop's own state update, measured alone.
     let start = Instant::now();
     for _ in 0..n {
-        time += h;
+        time = black_box(time + h);
         for k in 0..24 {
             y[k] += 1e-12 * dy[k];
         }

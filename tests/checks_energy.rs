@@ -11,7 +11,7 @@
 //! The vibration energy E_vib is the energy above the static equilibrium.
 
 use double_helical_gear::model::{GearModel, InitialState, Params, Torques};
-use double_helical_gear::simulation::{SolverOptions, Simulation};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn conservative(p: Params) -> Params {
     Params {
@@ -33,10 +33,22 @@ const PERIODS: usize = 1000;
 /// of contact changes.
 fn drift(p: Params, rtol: f64) -> (f64, usize) {
     let t = Torques::default();
-    let eq = GearModel::new(Params { initial_state: InitialState::Equilibrium, ..p.clone() })
-        .unwrap();
+    let eq = GearModel::new(Params {
+        initial_state: InitialState::Equilibrium,
+        ..p.clone()
+    })
+    .unwrap();
     let e_eq = eq.energy(0.0, &eq.initial_state(t).unwrap(), t).total;
-    let mut sim = Simulation::new(p, SolverOptions { rtol, ..Default::default() }, t, 0.0).unwrap();
+    let mut sim = Simulation::new(
+        p,
+        SolverOptions {
+            rtol,
+            ..Default::default()
+        },
+        t,
+        0.0,
+    )
+    .unwrap();
     let e0 = sim.model().energy(0.0, &sim.state(), t).total;
     let e_vib = e0 - e_eq;
     assert!(e_vib > 0.0);
@@ -55,11 +67,23 @@ fn check(p: Params, what: &str) {
     let (d8, _) = drift(p.clone(), 1e-8);
     let (d10, changes) = drift(p.clone(), 1e-10);
     eprintln!("{what}: drift over {PERIODS} periods {d8:.3e} (rtol 1e-8), {d10:.3e} (1e-10)");
-    assert!(d8 <= 100.0 * 1e-8 * PERIODS as f64, "{what}: drift {d8:e} at rtol 1e-8");
-    assert!(d10 <= 100.0 * 1e-10 * PERIODS as f64, "{what}: drift {d10:e} at rtol 1e-10");
-    assert!(d8 >= 30.0 * d10, "{what}: the drift must shrink with the tolerance ({d8:e}, {d10:e})");
+    assert!(
+        d8 <= 100.0 * 1e-8 * PERIODS as f64,
+        "{what}: drift {d8:e} at rtol 1e-8"
+    );
+    assert!(
+        d10 <= 100.0 * 1e-10 * PERIODS as f64,
+        "{what}: drift {d10:e} at rtol 1e-10"
+    );
+    assert!(
+        d8 >= 30.0 * d10,
+        "{what}: the drift must shrink with the tolerance ({d8:e}, {d10:e})"
+    );
     if p.b_n > 0.0 && p.initial_state == InitialState::Rest {
-        assert!(changes > 100, "{what}: a vibro-impact run ({changes} contact changes)");
+        assert!(
+            changes > 100,
+            "{what}: a vibro-impact run ({changes} contact changes)"
+        );
     }
 }
 
@@ -67,7 +91,13 @@ fn check(p: Params, what: &str) {
 fn vibro_impact_from_rest_conserves_energy() {
     // From rest the teeth cross the backlash and impact; without damping they keep losing
     // and regaining contact: the dead zone and the located events are part of the check.
-    check(conservative(Params { initial_state: InitialState::Rest, ..Params::default() }), "rest");
+    check(
+        conservative(Params {
+            initial_state: InitialState::Rest,
+            ..Params::default()
+        }),
+        "rest",
+    );
 }
 
 #[test]
@@ -96,7 +126,9 @@ fn energy_of_a_state() {
     let mesh = 2.0 * 0.5 * f * f / p.k_mn;
     assert!((e.mesh - mesh).abs() < 1e-9 * mesh, "{} vs {mesh}", e.mesh);
     let g = m.geometry();
-    let kin = 2.0 * 0.5 * (g.j_pinion_half * p.speed.powi(2) + g.j_gear_half * (p.speed * g.ratio()).powi(2));
+    let kin = 2.0
+        * 0.5
+        * (g.j_pinion_half * p.speed.powi(2) + g.j_gear_half * (p.speed * g.ratio()).powi(2));
     assert!((e.kinetic - kin).abs() < 1e-12 * kin);
     assert!((e.total - (e.kinetic + e.springs + e.mesh + e.external)).abs() < 1e-9);
 }

@@ -85,7 +85,9 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
     };
     let m = GearModel::new(p).unwrap();
     let t = Torques::default();
-    let y0 = from.map(|s| s.y).unwrap_or_else(|| m.initial_state(t).unwrap());
+    let y0 = from
+        .map(|s| s.y)
+        .unwrap_or_else(|| m.initial_state(t).unwrap());
     let settings = Settings {
         rtol: 1e-8,
         scale: m.state_scales(),
@@ -94,19 +96,28 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
         max_steps_per_call: 0,
     };
     let mut integ = Integrator::new(settings, t0, y0).unwrap();
-    let sys = GearSystem { model: &m, inputs: TorqueRamp::constant(t) };
+    let sys = GearSystem {
+        model: &m,
+        inputs: TorqueRamp::constant(t),
+    };
     let period = 2.0 * PI / w_h;
-    integ.advance_to(&sys, t0 + settle * period, &mut |_, _| {}).unwrap();
+    integ
+        .advance_to(&sys, t0 + settle * period, &mut |_, _| {})
+        .unwrap();
     let (mut x_min, mut x_max, mut separations) = (f64::INFINITY, f64::NEG_INFINITY, 0);
     let n = 20 * 64;
     let t1 = t0 + settle * period;
     for k in 1..=n {
         integ
-            .advance_to(&sys, t1 + 20.0 * period * k as f64 / n as f64, &mut |e, _| {
-                if e.index % 2 == 0 && !e.rising {
-                    separations += 1;
-                }
-            })
+            .advance_to(
+                &sys,
+                t1 + 20.0 * period * k as f64 / n as f64,
+                &mut |e, _| {
+                    if e.index % 2 == 0 && !e.rising {
+                        separations += 1;
+                    }
+                },
+            )
             .unwrap();
         let y = integ.y();
         for i in 0..2 {
@@ -114,7 +125,10 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
             x_min = x_min.min(x);
             x_max = x_max.max(x);
         }
-        assert_eq!(m.mesh(0, integ.time(), y).delta, m.mesh(1, integ.time(), y).delta);
+        assert_eq!(
+            m.mesh(0, integ.time(), y).delta,
+            m.mesh(1, integ.time(), y).delta
+        );
     }
     let t_end = integ.time();
     Response {
@@ -130,18 +144,31 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
 
 /// An independent integration of the reduced oscillator (classical RK4, fixed step).
 fn reduced_trajectory(r: &Reduced, w: f64, f_a: f64, tau_end: f64, x0: f64, v0: f64) -> Vec<f64> {
-    let f = |x: f64| if x > 1.0 { x - 1.0 } else if x < -1.0 { x + 1.0 } else { 0.0 };
-    let acc = |tau: f64, x: f64, v: f64| {
-        r.f_m + f_a * w * w * (w * tau).cos() - 2.0 * r.zeta * v - f(x)
+    let f = |x: f64| {
+        if x > 1.0 {
+            x - 1.0
+        } else if x < -1.0 {
+            x + 1.0
+        } else {
+            0.0
+        }
     };
+    let acc =
+        |tau: f64, x: f64, v: f64| r.f_m + f_a * w * w * (w * tau).cos() - 2.0 * r.zeta * v - f(x);
     let h = 2.0 * PI / w / 4000.0;
     let steps = (tau_end / h).round() as usize;
     let (mut x, mut v, mut tau) = (x0, v0, 0.0);
     let mut out = vec![x];
     for _ in 0..steps {
         let (k1x, k1v) = (v, acc(tau, x, v));
-        let (k2x, k2v) = (v + 0.5 * h * k1v, acc(tau + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v));
-        let (k3x, k3v) = (v + 0.5 * h * k2v, acc(tau + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+        let (k2x, k2v) = (
+            v + 0.5 * h * k1v,
+            acc(tau + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v),
+        );
+        let (k3x, k3v) = (
+            v + 0.5 * h * k2v,
+            acc(tau + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v),
+        );
         let (k4x, k4v) = (v + h * k3v, acc(tau + h, x + h * k3x, v + h * k3v));
         x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
         v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -160,7 +187,12 @@ fn each_helix_is_the_reduced_oscillator() {
     let f_a = 1.2 * r.f_m / linear_amplitude(&r, w, 1.0);
     let b_n = base().b_n;
     let w_h = w * r.omega_n;
-    let p = Params { speed: w_h / 30.0, e_a_l: f_a * b_n, e_a_r: f_a * b_n, ..base() };
+    let p = Params {
+        speed: w_h / 30.0,
+        e_a_l: f_a * b_n,
+        e_a_r: f_a * b_n,
+        ..base()
+    };
     let m = GearModel::new(p).unwrap();
     let t = Torques::default();
     let y0 = m.initial_state(t).unwrap();
@@ -179,7 +211,10 @@ fn each_helix_is_the_reduced_oscillator() {
         max_steps_per_call: 0,
     };
     let mut integ = Integrator::new(settings, 0.0, y0).unwrap();
-    let sys = GearSystem { model: &m, inputs: TorqueRamp::constant(t) };
+    let sys = GearSystem {
+        model: &m,
+        inputs: TorqueRamp::constant(t),
+    };
     let mut separations = 0;
     let mut worst: f64 = 0.0;
     let stride = 40;
@@ -196,7 +231,10 @@ fn each_helix_is_the_reduced_oscillator() {
         worst = worst.max((x - x_ref).abs());
     }
     assert!(separations >= 5, "the case should separate ({separations})");
-    assert!(worst < 1e-5, "24-state model vs reduced oscillator: {worst:e}");
+    assert!(
+        worst < 1e-5,
+        "24-state model vs reduced oscillator: {worst:e}"
+    );
 }
 
 #[test]
@@ -209,9 +247,17 @@ fn no_impact_boundary_is_exact() {
     let below = respond(&r, w, 0.99 * r.f_m / unit, None, 80.0);
     assert_eq!(below.separations, 0);
     let a = 0.99 * r.f_m;
-    assert!((below.amplitude - a).abs() < 1e-4 * a, "{} vs {a}", below.amplitude);
+    assert!(
+        (below.amplitude - a).abs() < 1e-4 * a,
+        "{} vs {a}",
+        below.amplitude
+    );
     // (sampled 64 times a period: the sampled minimum is within 1e-4 F_m of the true one)
-    assert!((below.x_min - (1.0 + r.f_m - a)).abs() < 1e-4 * r.f_m, "x_min {}", below.x_min);
+    assert!(
+        (below.x_min - (1.0 + r.f_m - a)).abs() < 1e-4 * r.f_m,
+        "x_min {}",
+        below.x_min
+    );
     assert!(below.x_min > 1.0);
     let above = respond(&r, w, 1.01 * r.f_m / unit, None, 80.0);
     assert!(above.separations >= 20, "{} separations", above.separations);
@@ -231,11 +277,25 @@ fn softening_jump_on_the_up_sweep() {
         let s = respond(&r, w, f_a, state.as_ref(), 100.0);
         let lin = linear_amplitude(&r, w, f_a);
         if w < w_j {
-            assert_eq!(s.separations, 0, "up-sweep {w}: contact kept below the boundary");
-            assert!((s.amplitude - lin).abs() < 1e-3 * lin, "{w}: {} vs {lin}", s.amplitude);
+            assert_eq!(
+                s.separations, 0,
+                "up-sweep {w}: contact kept below the boundary"
+            );
+            assert!(
+                (s.amplitude - lin).abs() < 1e-3 * lin,
+                "{w}: {} vs {lin}",
+                s.amplitude
+            );
         } else {
-            assert!(s.separations >= 20, "up-sweep {w}: contact loss past the boundary");
-            assert!(s.amplitude > 1.4 * lin, "{w}: the jump ({} vs linear {lin})", s.amplitude);
+            assert!(
+                s.separations >= 20,
+                "up-sweep {w}: contact loss past the boundary"
+            );
+            assert!(
+                s.amplitude > 1.4 * lin,
+                "{w}: the jump ({} vs linear {lin})",
+                s.amplitude
+            );
         }
         assert!(s.x_max < 1.0 + r.f_m + 2.0 * lin + 0.1);
         amplitudes.push(s.amplitude);
@@ -244,11 +304,17 @@ fn softening_jump_on_the_up_sweep() {
     // The jump: between 0.895 and 0.905 the amplitude grows far more than the linear one.
     let jump = amplitudes[3] / amplitudes[2];
     let linear = linear_amplitude(&r, 0.905, f_a) / linear_amplitude(&r, 0.895, f_a);
-    assert!(jump > 1.5 && linear < 1.1, "jump {jump}, linear ratio {linear}");
+    assert!(
+        jump > 1.5 && linear < 1.1,
+        "jump {jump}, linear ratio {linear}"
+    );
     // Down-sweep from the impacting branch: contact loss persists below the boundary.
     for w in [0.905, 0.895] {
         let s = respond(&r, w, f_a, state.as_ref(), 100.0);
-        assert!(s.separations >= 20, "down-sweep {w}: the impacting branch persists");
+        assert!(
+            s.separations >= 20,
+            "down-sweep {w}: the impacting branch persists"
+        );
         state = Some(s);
     }
 }

@@ -6,7 +6,7 @@
 //! pinion speed grows at (T_p - T_g r_b / R_b) / (J_p + J_g (r_b / R_b)^2).
 
 use double_helical_gear::model::{MeshPhase, Params, Torques};
-use double_helical_gear::simulation::{SolverOptions, Simulation};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn check(p: Params, torques: Torques, what: &str) {
     let mut sim = Simulation::new(p, SolverOptions::default(), torques, 0.0).unwrap();
@@ -56,14 +56,29 @@ fn check(p: Params, torques: Torques, what: &str) {
 
 #[test]
 fn speeding_up() {
-    check(Params::default(), Torques { motor: 400.0, load: 900.0 }, "400/900");
+    check(
+        Params::default(),
+        Torques {
+            motor: 400.0,
+            load: 900.0,
+        },
+        "400/900",
+    );
 }
 
 #[test]
 fn slowing_down_with_couplings_and_time_phase() {
     check(
-        Params { k_pt: 1e5, k_gt: 1e6, mesh_phase: MeshPhase::Time, ..Params::default() },
-        Torques { motor: 300.0, load: 1200.0 },
+        Params {
+            k_pt: 1e5,
+            k_gt: 1e6,
+            mesh_phase: MeshPhase::Time,
+            ..Params::default()
+        },
+        Torques {
+            motor: 300.0,
+            load: 1200.0,
+        },
         "300/1200",
     );
 }
@@ -71,21 +86,35 @@ fn slowing_down_with_couplings_and_time_phase() {
 #[test]
 fn torsional_only_rolls_the_same() {
     check(
-        Params { torsional_only: true, ..Params::default() },
-        Torques { motor: 500.0, load: 600.0 },
+        Params {
+            torsional_only: true,
+            ..Params::default()
+        },
+        Torques {
+            motor: 500.0,
+            load: 600.0,
+        },
         "torsional",
     );
 }
 
 #[test]
 fn balanced_torques_keep_the_speed() {
-    let mut sim =
-        Simulation::new(Params::default(), SolverOptions::default(), Torques::default(), 0.0)
-            .unwrap();
+    let mut sim = Simulation::new(
+        Params::default(),
+        SolverOptions::default(),
+        Torques::default(),
+        0.0,
+    )
+    .unwrap();
     let w0 = sim.outputs().pinion_speed;
     sim.advance_to(0.02).unwrap();
     let o = sim.outputs();
     // The mean speed stays; only the vibration moves it (a fraction of a per cent).
-    assert!((o.pinion_speed - w0).abs() < 1e-2 * w0, "{} vs {w0}", o.pinion_speed);
+    assert!(
+        (o.pinion_speed - w0).abs() < 1e-2 * w0,
+        "{} vs {w0}",
+        o.pinion_speed
+    );
     assert!((o.gear_speed - w0 / 3.0).abs() < 1e-2 * w0);
 }

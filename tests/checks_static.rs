@@ -7,7 +7,7 @@
 //! decay of the transient).
 
 use double_helical_gear::model::{InitialState, Params, Torques, GEAR, PINION};
-use double_helical_gear::simulation::{SolverOptions, Simulation};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn mean_state(p: Params, t_settle: f64, what: &str) {
     let torques = Torques::default();
@@ -20,7 +20,8 @@ fn mean_state(p: Params, t_settle: f64, what: &str) {
     let mut force = [0.0; 2];
     let mut reaction = [[0.0; 2]; 3];
     for k in 1..=n {
-        sim.advance_to(t_settle + 10.0 / 2500.0 * k as f64 / n as f64).unwrap();
+        sim.advance_to(t_settle + 10.0 / 2500.0 * k as f64 / n as f64)
+            .unwrap();
         let o = sim.outputs();
         for i in 0..2 {
             delta[i] += o.mesh[i].deflection / n as f64;
@@ -42,31 +43,73 @@ fn mean_state(p: Params, t_settle: f64, what: &str) {
         let f_st = o.mesh[i].static_force;
         let expect = p.b_n + f_st / p.k_mn;
         let rel = (delta[i] - expect).abs() / expect;
-        assert!(rel < 1e-6, "{what}: mean delta_{i} {} vs {expect} (rel {rel:e})", delta[i]);
-        assert!((force[i] - f_st).abs() < 1e-6 * f_st, "{what}: F {} vs {f_st}", force[i]);
+        assert!(
+            rel < 1e-6,
+            "{what}: mean delta_{i} {} vs {expect} (rel {rel:e})",
+            delta[i]
+        );
+        assert!(
+            (force[i] - f_st).abs() < 1e-6 * f_st,
+            "{what}: F {} vs {f_st}",
+            force[i]
+        );
         assert_eq!(o.mesh[i].contact, 1);
         // Radial bearings: deflection = force / stiffness.
         let fy = force[i] * cb;
         let y_p = (geo.m_pinion_half * p.g - fy) / p.k_py;
         let y_g = (geo.m_gear_half * p.g + fy) / p.k_gy;
         let (pi, gi) = (PINION[i], GEAR[i]);
-        assert!((coords[pi] - y_p).abs() < 1e-6 * y_p.abs(), "{what}: y_p {} vs {y_p}", coords[pi]);
-        assert!((coords[gi] - y_g).abs() < 1e-6 * y_g.abs(), "{what}: y_g {} vs {y_g}", coords[gi]);
-        assert!((reaction[0][i] - (geo.m_pinion_half * p.g - fy)).abs() < 1e-6 * fy, "{what}: pinion reaction {} vs {}", reaction[0][i], geo.m_pinion_half * p.g - fy);
-        assert!((reaction[1][i] - (geo.m_gear_half * p.g + fy)).abs() < 1e-6 * fy, "{what}: gear reaction");
+        assert!(
+            (coords[pi] - y_p).abs() < 1e-6 * y_p.abs(),
+            "{what}: y_p {} vs {y_p}",
+            coords[pi]
+        );
+        assert!(
+            (coords[gi] - y_g).abs() < 1e-6 * y_g.abs(),
+            "{what}: y_g {} vs {y_g}",
+            coords[gi]
+        );
+        assert!(
+            (reaction[0][i] - (geo.m_pinion_half * p.g - fy)).abs() < 1e-6 * fy,
+            "{what}: pinion reaction {} vs {}",
+            reaction[0][i],
+            geo.m_pinion_half * p.g - fy
+        );
+        assert!(
+            (reaction[1][i] - (geo.m_gear_half * p.g + fy)).abs() < 1e-6 * fy,
+            "{what}: gear reaction"
+        );
         // Axial: the gear half carries F_zi through its support and the coupling.
         let s = if i == 0 { 1.0 } else { -1.0 };
         let z_g = s * force[i] * sb / (p.k_gz + 2.0 * p.k_glr);
-        assert!((coords[gi + 1] - z_g).abs() < 1e-5 * z_g.abs(), "{what}: z_g {} vs {z_g}", coords[gi + 1]);
-        assert!((reaction[2][i] - p.k_gz * z_g).abs() < 1e-5 * (p.k_gz * z_g).abs(), "{what}: axial reaction");
+        assert!(
+            (coords[gi + 1] - z_g).abs() < 1e-5 * z_g.abs(),
+            "{what}: z_g {} vs {z_g}",
+            coords[gi + 1]
+        );
+        assert!(
+            (reaction[2][i] - p.k_gz * z_g).abs() < 1e-5 * (p.k_gz * z_g).abs(),
+            "{what}: axial reaction"
+        );
     }
     // No net axial load on the pinion.
-    assert!(o.force_z_net.abs() < 1e-9 * o.mesh[0].force, "{what}: net axial {}", o.force_z_net);
+    assert!(
+        o.force_z_net.abs() < 1e-9 * o.mesh[0].force,
+        "{what}: net axial {}",
+        o.force_z_net
+    );
 }
 
 #[test]
 fn static_from_equilibrium() {
-    mean_state(Params { k_ma: 0.0, ..Params::default() }, 0.004, "equilibrium");
+    mean_state(
+        Params {
+            k_ma: 0.0,
+            ..Params::default()
+        },
+        0.004,
+        "equilibrium",
+    );
 }
 
 #[test]
@@ -74,7 +117,11 @@ fn static_after_the_transient_from_rest() {
     // From rest the teeth close the backlash, impact and ring down; the slowest decay
     // (radial bearing modes, damping ratio about 0.004) needs some 0.1 s to reach 1e-6.
     mean_state(
-        Params { k_ma: 0.0, initial_state: InitialState::Rest, ..Params::default() },
+        Params {
+            k_ma: 0.0,
+            initial_state: InitialState::Rest,
+            ..Params::default()
+        },
         0.15,
         "rest",
     );
@@ -83,7 +130,14 @@ fn static_after_the_transient_from_rest() {
 #[test]
 fn static_with_supports_and_couplings() {
     mean_state(
-        Params { k_ma: 0.0, k_pz: 1e7, xi_pz: 0.05, k_pt: 1e5, k_gt: 1e6, ..Params::default() },
+        Params {
+            k_ma: 0.0,
+            k_pz: 1e7,
+            xi_pz: 0.05,
+            k_pt: 1e5,
+            k_gt: 1e6,
+            ..Params::default()
+        },
         0.004,
         "couplings",
     );

@@ -2,15 +2,23 @@
 //! (T_p - T_g r_b / R_b) / (J_p + J_g (r_b / R_b)^2), read through pinion.w and gear.w.
 
 mod fmu_support;
-use fmi::fmi2::instance::Common;
+use fmi::traits::FmiInstance;
 use fmu_support::*;
 
 #[test]
 fn torque_imbalance_accelerates_the_rigid_pair() {
     let import = import();
     let (t_p, t_g) = (300.0, 600.0);
-    let mut instance = initialized(&import, "rigid", &[("motorTorque", t_p), ("loadTorque", t_g)]);
-    let p = get(&import, &mut instance, &["r", "R", "r_b", "R_b", "m_p", "m_g"]);
+    let mut instance = initialized(
+        &import,
+        "rigid",
+        &[("motorTorque", t_p), ("loadTorque", t_g)],
+    );
+    let p = get(
+        &import,
+        &mut instance,
+        &["r", "R", "r_b", "R_b", "m_p", "m_g"],
+    );
     let (r, big_r, r_b, big_r_b, m_p, m_g) = (p[0], p[1], p[2], p[3], p[4], p[5]);
     // Whole wheels: two solid half-discs of the reference radius.
     let (j_p, j_g) = (m_p * r * r / 2.0, m_g * big_r * big_r / 2.0);
@@ -39,5 +47,5 @@ fn torque_imbalance_accelerates_the_rigid_pair() {
         ((speed_change - expected) / expected).abs() < 0.01,
         "pinion speed change {speed_change} rad/s, expected {expected}"
     );
-    instance.terminate().expect("terminate");
+    FmiInstance::terminate(&mut instance).expect("terminate");
 }

@@ -10,7 +10,13 @@ const CASES: [[(&str, f64); 2]; 4] = [
     [("zeta_m", 0.1), ("loadTorque", 600.0)],
     [("b_n", 0.0), ("speed", 300.0)],
 ];
-const OUTPUTS: [&str; 5] = ["mesh.left.F", "mesh.right.F", "pinion.w", "gear.phi", "mesh.Fz"];
+const OUTPUTS: [&str; 5] = [
+    "mesh.left.F",
+    "mesh.right.F",
+    "pinion.w",
+    "gear.phi",
+    "mesh.Fz",
+];
 
 fn run_case(case: usize) -> Vec<f64> {
     let import = import();
@@ -22,7 +28,9 @@ fn run_case(case: usize) -> Vec<f64> {
 #[test]
 fn four_threads_give_the_sequential_results() {
     let sequential: Vec<Vec<f64>> = (0..CASES.len()).map(run_case).collect();
-    let threads: Vec<_> = (0..CASES.len()).map(|c| std::thread::spawn(move || run_case(c))).collect();
+    let threads: Vec<_> = (0..CASES.len())
+        .map(|c| std::thread::spawn(move || run_case(c)))
+        .collect();
     let parallel: Vec<Vec<f64>> = threads.into_iter().map(|t| t.join().unwrap()).collect();
     assert_eq!(parallel, sequential);
     // The cases differ, so equal results are not one instance seen four times.

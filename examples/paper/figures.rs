@@ -61,13 +61,29 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 
 /// Tick labels with as many decimals as the axis span needs, and never "-0".
 fn tick(value: f64, span: f64) -> String {
-    let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 8.0) as usize;
+    let decimals = (1.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 8.0) as usize;
+    if decimals > 4 {
+        return if value == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{value:.1e}")
+        };
+    }
     let text = format!("{value:.decimals$}");
-    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         text.trim_start_matches('-').to_string()
     } else {
         text
     }
+}
+
+/// Room above the curves for the legend.
+fn headroom(range: &Range<f64>) -> Range<f64> {
+    range.start..range.end + 0.3 * (range.end - range.start)
 }
 
 fn scaled(range: &Range<f64>, factor: f64) -> Range<f64> {
@@ -82,7 +98,12 @@ fn linear_panel<'a, 'b>(
     draw: impl FnOnce(&mut Panel<'a, 'b>) -> Outcome,
 ) -> Outcome {
     let (sx, sy) = (scaled(&axes.x, axes.x_si.0), scaled(&axes.y, axes.y_si.0));
-    let spans = [axes.x.end - axes.x.start, axes.y.end - axes.y.start, sx.end - sx.start, sy.end - sy.start];
+    let spans = [
+        axes.x.end - axes.x.start,
+        axes.y.end - axes.y.start,
+        sx.end - sx.start,
+        sy.end - sy.start,
+    ];
     let formats: [Box<dyn Fn(&f64) -> String>; 4] = [
         Box::new(move |v| tick(*v, spans[0])),
         Box::new(move |v| tick(*v, spans[1])),
@@ -172,31 +193,20 @@ pub fn coordinate_figure(
         x_si: (1e3 / case.w_n, "time t (ms)".into()),
         y_si: (length_si, "displacement (um)".into()),
     };
-    linear_panel(
-        &panels[0],
-        "(a) time history, last 10 mesh periods",
-        &time_axes,
-        |c| {
-            c.draw_series(LineSeries::new(
-                (first..p.len()).map(|i| (tau[i], p[i])),
-                LEFT.stroke_width(2),
-            ))?;
-            c.draw_series(
-                sections
-                    .iter()
-                    .filter(|&&i| i >= first)
-                    .map(|&i| Circle::new((tau[i], p[i]), 5, POINCARE.filled())),
-            )?
-            .label("once per mesh period")
-            .legend(|(x, y)| Circle::new((x + 10, y), 5, POINCARE.filled()));
-            c.configure_series_labels()
-                .label_font((FONT, 16))
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()?;
-            Ok(())
-        },
-    )?;
+    let caption = "(a) time history, last 10 mesh periods (dots: once per period)";
+    linear_panel(&panels[0], caption, &time_axes, |c| {
+        c.draw_series(LineSeries::new(
+            (first..p.len()).map(|i| (tau[i], p[i])),
+            LEFT.stroke_width(2),
+        ))?;
+        c.draw_series(
+            sections
+                .iter()
+                .filter(|&&i| i >= first)
+                .map(|&i| Circle::new((tau[i], p[i]), 5, POINCARE.filled())),
+        )?;
+        Ok(())
+    })?;
 
     // (b) phase portrait of the whole window; (d) uses the same ranges, so a single
     // repeating point (period 1) shows where it sits on the orbit.
@@ -351,27 +361,41 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
             .flat_map(|f| f[..n].iter().copied())
             .chain([0.0, static_force]),
     );
+    let f_range = headroom(&f_range);
     let k_range = padded(
         factor
             .iter()
             .flat_map(|f| f[..n].iter().copied())
             .chain([0.0, 1.0]),
     );
+    let k_range = headroom(&k_range);
 
     // The worse of the two helices' states over each sample interval: back side, then
     // separated; drive-side contact is left white.
-    let worst = |i: usize| contact.iter().map(|c| c[i].round() as i32).min().unwrap_or(1);
+    let worst = |i: usize| {
+        contact
+            .iter()
+            .map(|c| c[i].round() as i32)
+            .min()
+            .unwrap_or(1)
+    };
     let shade = |c: &mut Panel, y: &Range<f64>| -> Outcome {
-        for (state, color, label) in [(0, LOSS, "teeth separated"), (-1, BACK, "back-side contact")] {
-            let spans: Vec<usize> = (0..n.saturating_sub(1)).filter(|&i| worst(i) == state).collect();
+        for (state, color, label) in [
+            (0, LOSS, "teeth separated"),
+            (-1, BACK, "back-side contact"),
+        ] {
+            let spans: Vec<usize> = (0..n.saturating_sub(1))
+                .filter(|&i| worst(i) == state)
+                .collect();
             if spans.is_empty() {
                 continue;
             }
-            c.draw_series(
-                spans
-                    .iter()
-                    .map(|&i| Rectangle::new([(cycles[i], y.start), (cycles[i + 1], y.end)], color.filled())),
-            )?
+            c.draw_series(spans.iter().map(|&i| {
+                Rectangle::new(
+                    [(cycles[i], y.start), (cycles[i + 1], y.end)],
+                    color.filled(),
+                )
+            }))?
             .label(label)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], color.filled()));
         }
@@ -379,12 +403,20 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
     };
     // Symmetric halves give identical curves: the right helix is dashed on top of the left.
     let curves = |c: &mut Panel, data: &[&[f64]; 2], what: &str| -> Outcome {
-        c.draw_series(LineSeries::new((0..n).map(|i| (cycles[i], data[0][i])), LEFT.stroke_width(4)))?
-            .label(format!("{what}, left helix"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LEFT.stroke_width(4)));
-        c.draw_series(DashedLineSeries::new((0..n).map(|i| (cycles[i], data[1][i])), 10, 7, RIGHT.stroke_width(2)))?
-            .label(format!("{what}, right helix"))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RIGHT.stroke_width(2)));
+        c.draw_series(LineSeries::new(
+            (0..n).map(|i| (cycles[i], data[0][i])),
+            LEFT.stroke_width(4),
+        ))?
+        .label(format!("{what}, left helix"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], LEFT.stroke_width(4)));
+        c.draw_series(DashedLineSeries::new(
+            (0..n).map(|i| (cycles[i], data[1][i])),
+            10,
+            7,
+            RIGHT.stroke_width(2),
+        ))?
+        .label(format!("{what}, right helix"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], RIGHT.stroke_width(2)));
         Ok(())
     };
     let axes = Axes {
@@ -395,33 +427,35 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
         x_si: x_si.clone(),
         y_si: (1.0 / (static_force * 1e-3), "F / F_st".into()),
     };
-    linear_panel(
-        &upper,
-        "(a) normal mesh forces F_l, F_r",
-        &axes,
-        |c| {
-            shade(c, &axes.y)?;
-            c.draw_series(DashedLineSeries::new(
-                vec![(x.start, static_force * 1e-3), (x.end, static_force * 1e-3)],
-                10,
-                6,
-                BLACK.stroke_width(2),
-            ))?
-            .label(format!("static force F_st = {:.0} N", static_force))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
-            let kilo: [Vec<f64>; 2] = [
-                force[0].iter().map(|v| v * 1e-3).collect(),
-                force[1].iter().map(|v| v * 1e-3).collect(),
-            ];
-            curves(c, &[&kilo[0], &kilo[1]], "F")?;
-            c.configure_series_labels()
-                .label_font((FONT, 17))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()?;
-            Ok(())
-        },
-    )?;
+    let all_drive = (0..n).all(|i| worst(i) == 1);
+    let caption = if all_drive {
+        "(a) normal mesh forces F_l, F_r: drive-side contact throughout"
+    } else {
+        "(a) normal mesh forces F_l, F_r (shaded: contact lost or on the back side)"
+    };
+    linear_panel(&upper, caption, &axes, |c| {
+        shade(c, &axes.y)?;
+        c.draw_series(DashedLineSeries::new(
+            vec![(x.start, static_force * 1e-3), (x.end, static_force * 1e-3)],
+            10,
+            6,
+            BLACK.stroke_width(2),
+        ))?
+        .label(format!("static force F_st = {:.0} N", static_force))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+        let kilo: [Vec<f64>; 2] = [
+            force[0].iter().map(|v| v * 1e-3).collect(),
+            force[1].iter().map(|v| v * 1e-3).collect(),
+        ];
+        curves(c, &[&kilo[0], &kilo[1]], "F")?;
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 17))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    })?;
     let axes = Axes {
         x,
         y: k_range,
@@ -434,6 +468,7 @@ pub fn force_figure(rec: &Recording, periods: usize, path: &Path) -> Outcome {
         shade(c, &axes.y)?;
         curves(c, &[factor[0], factor[1]], "K_v")?;
         c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .label_font((FONT, 17))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

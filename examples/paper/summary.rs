@@ -189,32 +189,50 @@ fn ptp_p(coords: &[CoordinateStats], name: &str) -> f64 {
         .map_or(f64::NAN, |c| c.peak_to_peak_p)
 }
 
+/// Four significant digits whatever the magnitude (the axial amplitudes are tiny).
+fn sig(x: f64) -> String {
+    if x != 0.0 && x.abs() < 0.01 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
 fn claims(coords: &[CoordinateStats]) -> Vec<Claim> {
-    let p = |n| ptp_p(coords, n);
+    // Left and right halves: the larger of the two, so a claim cannot hold by one half.
+    let p = |a: &str, b: &str| ptp_p(coords, a).max(ptp_p(coords, b));
     let (py, gy) = (
-        p("pinion.left.y").max(p("pinion.right.y")),
-        p("gear.left.y").max(p("gear.right.y")),
+        p("pinion.left.y", "pinion.right.y"),
+        p("gear.left.y", "gear.right.y"),
     );
     let (pz, gz) = (
-        p("pinion.left.z").max(p("pinion.right.z")),
-        p("gear.left.z").max(p("gear.right.z")),
+        p("pinion.left.z", "pinion.right.z"),
+        p("gear.left.z", "gear.right.z"),
     );
+    let verdict = |smaller: bool| if smaller { "smaller" } else { "not smaller" };
     vec![
         Claim {
-            statement: "the gear's vibration amplitude is smaller than the pinion's in the same direction",
+            statement:
+                "the gear's vibration amplitude is smaller than the pinion's in the same direction (y and z)",
             holds: gy < py && gz < pz,
             evidence: format!(
-                "peak-to-peak p: y gear {gy:.4} vs pinion {py:.4} ({}); z gear {gz:.4} vs pinion {pz:.4} ({})",
-                if gy < py { "smaller" } else { "not smaller" },
-                if gz < pz { "smaller" } else { "not smaller" }
+                "peak-to-peak of p: y gear {} vs pinion {} ({}); z gear {} vs pinion {} ({})",
+                sig(gy),
+                sig(py),
+                verdict(gy < py),
+                sig(gz),
+                sig(pz),
+                verdict(gz < pz)
             ),
         },
         Claim {
             statement: "the gear's amplitude in z is larger than its amplitude in y",
             holds: gz > gy,
             evidence: format!(
-                "peak-to-peak p of the gear: z {gz:.4} vs y {gy:.4} (ratio {:.3})",
-                gz / gy
+                "peak-to-peak of p for the gear: z {} vs y {} (z / y = {})",
+                sig(gz),
+                sig(gy),
+                sig(gz / gy)
             ),
         },
     ]

@@ -189,7 +189,8 @@ pub fn run_segment(
             }
         };
         let (t0, steps0) = (current.time(), current.stats().steps);
-        let (poincare, statistics) = run_window(&mut current, &case, plan, settle).map_err(context)?;
+        let (poincare, statistics) =
+            run_window(&mut current, &case, plan, settle).map_err(context)?;
         out.push(Point {
             direction: segment.direction,
             segment: segment.number,

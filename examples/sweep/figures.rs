@@ -94,9 +94,9 @@ fn bifurcation_panel(
                     .iter()
                     .filter(|p| p.direction == direction)
                     .flat_map(|p| {
-                        p.poincare
-                            .iter()
-                            .map(move |q| Circle::new((p.value, q.deflection[helix] * um), 1, style))
+                        p.poincare.iter().map(move |q| {
+                            Circle::new((p.value, q.deflection[helix] * um), 1, style)
+                        })
                     }),
             )?
             .label(format!("{} sweep", direction.label()))

@@ -148,7 +148,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         rayon::current_num_threads()
     ));
     let started = Instant::now();
-    let points = engine::run(&base, &args.param, &values, &segments, &plan, &|| bar.inc(1))?;
+    let points = engine::run(&base, &args.param, &values, &segments, &plan, &|| {
+        bar.inc(1)
+    })?;
     let wall = started.elapsed().as_secs_f64();
     bar.finish();
 

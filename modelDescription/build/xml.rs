@@ -31,7 +31,7 @@ const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 pub fn model_description(spec: &Spec) -> Result<(String, String), String> {
     let description = describe(spec, GUID_PLACEHOLDER);
     let xml = fmi_schema::serialize(&description, false).map_err(|e| e.to_string())?;
-    let xml = complete(&xml, spec)?;
+    let xml = reorder(&complete(&xml, spec)?)?;
     let digest = Sha256::digest(xml.as_bytes());
     let hex: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
     let guid = format!(
@@ -292,6 +292,75 @@ fn complete(xml: &str, spec: &Spec) -> Result<String, String> {
     let mut out = xml.to_owned();
     for (at, len, text) in edits.into_iter().rev() {
         out.replace_range(at..at + len, &text);
+    }
+    Ok(out)
+}
+
+/// The FMI 2.0 schema orders the children of fmiModelDescription as CoSimulation,
+/// UnitDefinitions, TypeDefinitions, LogCategories, DefaultExperiment, ModelVariables;
+/// fmi-schema 0.8 writes LogCategories and DefaultExperiment first. They are moved,
+/// whole elements at the tokenizer's positions, before ModelVariables. It also writes an
+/// empty `<Derivatives/>`, which the schema forbids (a Co-Simulation FMU has no
+/// derivatives to list); that element is dropped.
+fn reorder(xml: &str) -> Result<String, String> {
+    let mut moved: Vec<(usize, usize)> = Vec::new();
+    let mut dropped: Option<(usize, usize)> = None;
+    let mut derivatives_start = None;
+    let mut open: Option<(&str, usize)> = None;
+    let mut model_variables = None;
+    for token in Tokenizer::from(xml) {
+        match token.map_err(|e| format!("serialized modelDescription: {e}"))? {
+            Token::ElementStart { local, span, .. } => {
+                let name = local.as_str();
+                if open.is_none() && matches!(name, "LogCategories" | "DefaultExperiment") {
+                    open = Some((name, span.start()));
+                }
+                if name == "Derivatives" {
+                    derivatives_start = Some(span.start());
+                }
+                if name == "ModelVariables" && model_variables.is_none() {
+                    model_variables = Some(span.start());
+                }
+            }
+            Token::ElementEnd { end, span } => {
+                if let (Some(start), ElementEnd::Empty) = (derivatives_start.take(), &end) {
+                    dropped = Some((start, span.end()));
+                }
+                if let Some((name, start)) = open {
+                    let closes = match end {
+                        ElementEnd::Close(_, local) => local.as_str() == name,
+                        ElementEnd::Empty => name == "DefaultExperiment",
+                        ElementEnd::Open => false,
+                    };
+                    if closes {
+                        moved.push((start, span.end()));
+                        open = None;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    let insert_at = model_variables.ok_or("serialized modelDescription has no ModelVariables")?;
+    if moved.iter().any(|&(_, end)| end > insert_at) {
+        return Err("LogCategories or DefaultExperiment after ModelVariables".to_owned());
+    }
+    let mut out = String::with_capacity(xml.len());
+    let mut position = 0;
+    for &(start, end) in &moved {
+        out.push_str(&xml[position..start]);
+        position = end;
+    }
+    out.push_str(&xml[position..insert_at]);
+    for &(start, end) in &moved {
+        out.push_str(&xml[start..end]);
+    }
+    match dropped {
+        Some((start, end)) if start > insert_at => {
+            out.push_str(&xml[insert_at..start]);
+            out.push_str(&xml[end..]);
+        }
+        _ => out.push_str(&xml[insert_at..]),
     }
     Ok(out)
 }

@@ -347,7 +347,16 @@ impl GearModel {
         } else {
             0.0
         };
-        MeshState { k, c: damping, e, u, delta, rate, f, force }
+        MeshState {
+            k,
+            c: damping,
+            e,
+            u,
+            delta,
+            rate,
+            f,
+            force,
+        }
     }
 
     /// Normal mesh forces of both helices.
@@ -359,7 +368,10 @@ impl GearModel {
             let sc = trig::sin_cos(c.w_h * t);
             let (k0, e0, de0) = self.excitation_sc(0, sc, c.w_h);
             let (k1, e1, de1) = self.excitation_sc(1, sc, c.w_h);
-            [self.mesh_with(0, y, k0, e0, de0).force, self.mesh_with(1, y, k1, e1, de1).force]
+            [
+                self.mesh_with(0, y, k0, e0, de0).force,
+                self.mesh_with(1, y, k1, e1, de1).force,
+            ]
         } else {
             [self.mesh(0, t, y).force, self.mesh(1, t, y).force]
         }

@@ -56,6 +56,7 @@ impl Simulation {
                 err_prev: previous.err_prev,
                 // The contact thresholds may have moved (b_n): evaluated afresh.
                 event_signs: None,
+                events_here: 0,
                 stats: previous.stats,
             })
             .map_err(|e| SimError::Initial(e.to_string()))?;

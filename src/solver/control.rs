@@ -15,13 +15,13 @@ pub struct Controller {
 }
 
 impl Default for Controller {
+    /// Tuned on the paper's case at rtol 1e-6 (docs/decisions.md, "ODE integrator"): a
+    /// stronger I part than DOPRI5's 0.04 smooths the step sequence: about 1% of the
+    /// steps are rejected instead of 6%. beta must stay well below 0.11, where the exponent of the
+    /// current error (0.2 - 0.75 beta) falls to beta and a run of small errors shrinks
+    /// the step without bound.
     fn default() -> Self {
-        Controller {
-            safety: 0.9,
-            beta: 0.04,
-            shrink_limit: 0.2,
-            grow_limit: 10.0,
-        }
+        Controller { safety: 0.9, beta: 0.08, shrink_limit: 0.2, grow_limit: 10.0 }
     }
 }
 

@@ -3,41 +3,41 @@
 
 use super::control::Controller;
 use super::dense::StepData;
-use super::events::{locate, Event};
+use super::event_steps::Located;
+use super::events::Event;
 use super::state::{SolverState, Stats};
-use super::tableau::*;
 use super::{OdeSystem, Settings, SolverError, MAX_EVENTS};
 
-/// Width of an event's time bracket, in units of the step it was found in; the floor
-/// of a few ulps of t applies when that is finer than floating point can resolve.
-const EVENT_WIDTH: f64 = 1e-12;
 /// A step that would end within this fraction of its length before the requested time
 /// is stretched to it, so that no sliver of a step is left over.
 const STRETCH: f64 = 0.01;
 
 #[derive(Clone, Debug)]
 pub struct Integrator<const N: usize> {
-    settings: Settings<N>,
-    controller: Controller,
+    pub(super) settings: Settings<N>,
+    pub(super) controller: Controller,
     /// 1 / (rtol * scale[i]).
-    inv_tol: [f64; N],
-    t: f64,
-    y: [f64; N],
+    pub(super) inv_tol: [f64; N],
+    pub(super) t: f64,
+    pub(super) y: [f64; N],
     /// rhs(t, y), reused as the first stage (FSAL) while `f_valid`.
-    f: [f64; N],
-    f_valid: bool,
-    h: f64,
-    err_prev: f64,
-    event_signs: Option<u32>,
-    stats: Stats,
+    pub(super) f: [f64; N],
+    pub(super) f_valid: bool,
+    pub(super) h: f64,
+    pub(super) err_prev: f64,
+    pub(super) event_signs: Option<u32>,
+    /// Events reported at the current time: their functions sit within round-off of
+    /// zero here, and their signs over the next sliver of time are noise, not crossings.
+    pub(super) fired_here: u32,
+    pub(super) stats: Stats,
     // Stages of the step being tried: k2..k6, its end state and rhs there.
-    k: [[f64; N]; 5],
-    y_new: [f64; N],
-    f_new: [f64; N],
+    pub(super) k: [[f64; N]; 5],
+    pub(super) y_new: [f64; N],
+    pub(super) f_new: [f64; N],
     // The last accepted step, for `dense`: its start (the stages are still in `k`).
-    last_step: Option<(f64, f64)>,
-    y_old: [f64; N],
-    f_old: [f64; N],
+    pub(super) last_step: Option<(f64, f64)>,
+    pub(super) y_old: [f64; N],
+    pub(super) f_old: [f64; N],
 }
 
 /// How a step attempt was sized.
@@ -72,6 +72,7 @@ impl<const N: usize> Integrator<N> {
             h: 0.0,
             err_prev: 1e-4,
             event_signs: None,
+            events_here: 0,
             stats: Stats::default(),
         };
         state.check().map_err(SolverError::BadState)?;
@@ -90,6 +91,7 @@ impl<const N: usize> Integrator<N> {
             h: 0.0,
             err_prev: state.err_prev,
             event_signs: None,
+            fired_here: 0,
             stats: Stats::default(),
             k: [[0.0; N]; 5],
             y_new: [0.0; N],
@@ -137,6 +139,7 @@ impl<const N: usize> Integrator<N> {
             h: self.h,
             err_prev: self.err_prev,
             event_signs: self.event_signs,
+            events_here: self.fired_here,
             stats: self.stats,
         }
     }
@@ -149,6 +152,7 @@ impl<const N: usize> Integrator<N> {
         self.h = state.h;
         self.err_prev = state.err_prev;
         self.event_signs = state.event_signs;
+        self.fired_here = state.events_here;
         self.stats = state.stats;
         self.f_valid = state.dydt.is_some();
         self.f = state.dydt.unwrap_or([0.0; N]);
@@ -169,7 +173,7 @@ impl<const N: usize> Integrator<N> {
         )
     }
 
-    fn step_data<'a>(
+    pub(super) fn step_data<'a>(
         &'a self,
         t0: f64,
         h: f64,
@@ -284,7 +288,7 @@ impl<const N: usize> Integrator<N> {
             let crossed = if n_events > 0 {
                 sys.events(t1, &self.y_new, &mut g_new[..n_events]);
                 let signs = self.event_signs.unwrap_or(0);
-                (sign_bits(&g_new[..n_events]) ^ signs) & low_bits(n_events)
+                (sign_bits(&g_new[..n_events]) ^ signs) & low_bits(n_events) & !self.fired_here
             } else {
                 0
             };
@@ -344,6 +348,7 @@ impl<const N: usize> Integrator<N> {
                         // Within round-off of the current point: it happens here, and
                         // the step is tried again from the new side.
                         self.fire(mask, on_event);
+                        self.fired_here |= mask;
                         continue;
                     }
                     Located::Inside(t, mask) => {
@@ -381,6 +386,7 @@ impl<const N: usize> Integrator<N> {
             if fired != 0 {
                 self.fire(fired, on_event);
             }
+            self.fired_here = fired;
             if missed != 0 {
                 // The dense output of a step across a kink places the root only as well
                 // as a polynomial fits the kink: this step ended just short of it. A
@@ -393,230 +399,25 @@ impl<const N: usize> Integrator<N> {
         Ok(())
     }
 
-    /// A step length that should just cross the events `missed` (their values at the
-    /// current point in `g_now`): twice the linear extrapolation to their zeros, from
-    /// their slopes on the last step's dense output.
-    fn probe_length<S: OdeSystem<N>>(
-        &self,
-        sys: &S,
-        missed: u32,
-        g_now: &[f64; MAX_EVENTS],
-    ) -> Option<f64> {
-        let (_, h) = self.last_step?;
-        let dt = 1e-3 * h;
-        let mut g_before = [0.0; MAX_EVENTS];
-        sys.events(
-            self.t - dt,
-            &self.dense(self.t - dt)?,
-            &mut g_before[..S::N_EVENTS],
-        );
-        let floor = 4.0 * f64::EPSILON * self.t.abs();
-        (0..S::N_EVENTS)
-            .filter(|k| missed & (1 << k) != 0)
-            .map(|k| {
-                let slope = (g_now[k] - g_before[k]) / dt;
-                -g_now[k] / slope
-            })
-            .filter(|rest| rest.is_finite() && *rest >= 0.0)
-            .map(|rest| 2.0 * rest + floor)
-            .reduce(f64::min)
-    }
-
     /// Leaves the integrator at its last accepted step with the step size it had then.
     fn fail(&mut self, h_at_start: f64, e: SolverError) -> SolverError {
         self.h = h_at_start;
         e
     }
-
-    /// Flips the remembered signs of the events in `mask` and reports them at the
-    /// current point.
-    fn fire(&mut self, mask: u32, on_event: &mut impl FnMut(&Event, &[f64; N])) {
-        let signs = self.event_signs.unwrap_or(0);
-        self.event_signs = Some(signs ^ mask);
-        for index in (0..MAX_EVENTS).filter(|k| mask & (1 << k) != 0) {
-            let rising = signs & (1 << index) == 0;
-            self.stats.events += 1;
-            on_event(
-                &Event {
-                    time: self.t,
-                    index,
-                    rising,
-                },
-                &self.y,
-            );
-        }
-    }
-
-    /// One Dormand-Prince step of size h from (t, y) to t1 (= t + h up to round-off):
-    /// stages into `k`, the result into `y_new`, `f_new`. Returns the scaled RMS error.
-    fn try_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) -> f64 {
-        let (t, y, k1) = (self.t, &self.y, &self.f);
-        let mut tmp = [0.0; N];
-        let [k2, k3, k4, k5, k6] = &mut self.k;
-        for i in 0..N {
-            tmp[i] = y[i] + h * A21 * k1[i];
-        }
-        sys.rhs(t + C2 * h, &tmp, k2);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
-        sys.rhs(t + C3 * h, &tmp, k3);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
-        sys.rhs(t + C4 * h, &tmp, k4);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
-        sys.rhs(t + C5 * h, &tmp, k5);
-        for i in 0..N {
-            tmp[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
-        sys.rhs(t1, &tmp, k6);
-        for i in 0..N {
-            self.y_new[i] =
-                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        sys.rhs(t1, &self.y_new, &mut self.f_new);
-        self.stats.rhs_evals += 6;
-        let mut sum = 0.0;
-        for i in 0..N {
-            let e = h
-                * (E1 * k1[i]
-                    + E3 * k3[i]
-                    + E4 * k4[i]
-                    + E5 * k5[i]
-                    + E6 * k6[i]
-                    + E7 * self.f_new[i]);
-            let scaled = e * self.inv_tol[i];
-            sum += scaled * scaled;
-        }
-        (sum / N as f64).sqrt()
-    }
-
-    /// Locates the earliest of the `crossed` events on the dense output of the step just
-    /// tried (t -> t1), with the events whose brackets overlap it.
-    fn locate_first<S: OdeSystem<N>>(
-        &self,
-        sys: &S,
-        h: f64,
-        t1: f64,
-        crossed: u32,
-        g_end: &[f64; MAX_EVENTS],
-    ) -> Located {
-        let n_events = S::N_EVENTS;
-        let signs = self.event_signs.unwrap_or(0);
-        let step = self.step_data(self.t, h, &self.y, &self.f, &self.y_new, &self.f_new);
-        let width = (EVENT_WIDTH * h).max(4.0 * f64::EPSILON * self.t.abs().max(t1.abs()));
-        let mut g_start = [0.0; MAX_EVENTS];
-        sys.events(self.t, &self.y, &mut g_start[..n_events]);
-        let mut g = [0.0; MAX_EVENTS];
-        let mut brackets = [None; MAX_EVENTS];
-        for index in (0..n_events).filter(|k| crossed & (1 << k) != 0) {
-            let rising = signs & (1 << index) == 0;
-            let event_at = |t: f64| {
-                sys.events(t, &step.eval(t), &mut g[..n_events]);
-                g[index]
-            };
-            brackets[index] = Some(locate(
-                event_at,
-                rising,
-                self.t,
-                g_start[index],
-                t1,
-                g_end[index],
-                width,
-            ));
-        }
-        let first = brackets
-            .iter()
-            .flatten()
-            .map(|b| b.hi)
-            .fold(f64::INFINITY, f64::min);
-        let mut mask = 0u32;
-        for (index, b) in brackets.iter().enumerate() {
-            if let Some(b) = b {
-                if b.lo <= first {
-                    mask |= 1 << index;
-                }
-            }
-        }
-        if first - self.t <= width {
-            Located::AtStart(mask)
-        } else if t1 - first <= width {
-            Located::AtEnd(mask)
-        } else {
-            Located::Inside(first, mask)
-        }
-    }
-
-    /// Hairer & Wanner's starting step: an explicit Euler guess refined by the second
-    /// derivative, in the scaled norm (one extra rhs evaluation).
-    fn initial_step<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> f64 {
-        let norm = |v: &[f64; N]| {
-            let s: f64 = v
-                .iter()
-                .zip(self.inv_tol.iter())
-                .map(|(x, w)| (x * w) * (x * w))
-                .sum();
-            (s / N as f64).sqrt()
-        };
-        let span = t_end - self.t;
-        let d0 = norm(&self.y);
-        let d1 = norm(&self.f);
-        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6 * span
-        } else {
-            0.01 * d0 / d1
-        };
-        if self.settings.h_max > 0.0 {
-            h0 = h0.min(self.settings.h_max);
-        }
-        let mut y1 = [0.0; N];
-        for i in 0..N {
-            y1[i] = self.y[i] + h0 * self.f[i];
-        }
-        let mut f1 = [0.0; N];
-        sys.rhs(self.t + h0, &y1, &mut f1);
-        self.stats.rhs_evals += 1;
-        let mut diff = [0.0; N];
-        for i in 0..N {
-            diff[i] = f1[i] - self.f[i];
-        }
-        let d2 = norm(&diff) / h0;
-        let curvature = d1.max(d2);
-        let h1 = if curvature.is_finite() && curvature > 1e-15 {
-            (0.01 / curvature).powf(0.2)
-        } else {
-            (h0 * 1e-3).max(1e-6 * span)
-        };
-        let mut h = (100.0 * h0).min(h1);
-        if self.settings.h_max > 0.0 {
-            h = h.min(self.settings.h_max);
-        }
-        h.max(self.settings.h_min)
-    }
 }
 
-enum Located {
-    AtStart(u32),
-    Inside(f64, u32),
-    AtEnd(u32),
-}
-
-fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
+pub(super) fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-fn sign_bits(g: &[f64]) -> u32 {
+pub(super) fn sign_bits(g: &[f64]) -> u32 {
     g.iter().enumerate().fold(
         0,
         |bits, (k, v)| if *v > 0.0 { bits | (1 << k) } else { bits },
     )
 }
 
-fn low_bits(n: usize) -> u32 {
+pub(super) fn low_bits(n: usize) -> u32 {
     if n >= 32 {
         u32::MAX
     } else {

@@ -13,11 +13,14 @@
 
 mod control;
 mod dense;
+mod event_steps;
 mod events;
 mod integrator;
+mod rk_step;
 mod state;
 mod tableau;
 
+pub use control::Controller;
 pub use events::Event;
 pub use integrator::Integrator;
 pub use state::{SolverState, Stats};

@@ -28,6 +28,8 @@ pub struct SolverState<const N: usize> {
     pub err_prev: f64,
     /// Bit k set: event function k was last seen > 0. `None`: not evaluated yet.
     pub event_signs: Option<u32>,
+    /// Bit k set: event k was reported at time t (its sign right after is noise).
+    pub events_here: u32,
     pub stats: Stats,
 }
 
@@ -36,7 +38,7 @@ const VERSION: u32 = 1;
 
 impl<const N: usize> SolverState<N> {
     /// Length of `to_bytes()`.
-    pub const BYTES: usize = 8 + 4 + 4 + 3 * 8 + N * 8 + 4 + N * 8 + 4 + 4 + 4 * 8;
+    pub const BYTES: usize = 8 + 4 + 4 + 3 * 8 + N * 8 + 4 + N * 8 + 4 + 4 + 4 + 4 * 8;
 
     /// Little-endian bytes: magic, format version, N, then f64 bit patterns and counters.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -53,6 +55,7 @@ impl<const N: usize> SolverState<N> {
         }
         out.extend_from_slice(&u32::from(self.event_signs.is_some()).to_le_bytes());
         out.extend_from_slice(&self.event_signs.unwrap_or(0).to_le_bytes());
+        out.extend_from_slice(&self.events_here.to_le_bytes());
         let s = &self.stats;
         for c in [s.steps, s.rejected, s.rhs_evals, s.events] {
             out.extend_from_slice(&c.to_le_bytes());
@@ -103,6 +106,7 @@ impl<const N: usize> SolverState<N> {
         };
         let known = r.u32();
         let signs = r.u32();
+        let events_here = r.u32();
         let event_signs = match known {
             0 => None,
             1 => Some(signs),
@@ -121,6 +125,7 @@ impl<const N: usize> SolverState<N> {
             h,
             err_prev,
             event_signs,
+            events_here,
             stats,
         };
         state.check()?;

@@ -28,12 +28,17 @@ pub fn vr(import: &Fmi2Import, name: &str) -> u32 {
 
 /// An initialized Co-Simulation instance with `reals` set in initialization mode.
 pub fn initialized(import: &Fmi2Import, name: &str, reals: &[(&str, f64)]) -> InstanceCS {
-    let mut instance = import.instantiate_cs(name, false, false).expect("instantiate");
-    instance.enter_initialization_mode(None, 0.0, None).expect("enter initialization");
+    let mut instance = import
+        .instantiate_cs(name, false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None)
+        .expect("enter initialization");
     for (var, value) in reals {
-        instance.set_real(&[vr(import, var)], &[*value]).expect("set_real");
+        instance
+            .set_real(&[vr(import, var)], &[*value])
+            .expect("set_real");
     }
-    instance.exit_initialization_mode().expect("exit initialization");
+    FmiInstance::exit_initialization_mode(&mut instance).expect("exit initialization");
     instance
 }
 
@@ -46,10 +51,10 @@ pub fn get(import: &Fmi2Import, instance: &mut InstanceCS, names: &[&str]) -> Ve
 
 /// Steps of `h` from `t`, `n` times; returns the time reached.
 pub fn run(instance: &mut InstanceCS, t: f64, h: f64, n: usize) -> f64 {
-    let mut time = t;
     for i in 0..n {
-        time = t + i as f64 * h;
-        instance.do_step(time, h, true).expect("do_step");
+        instance
+            .do_step(t + i as f64 * h, h, true)
+            .expect("do_step");
     }
     t + n as f64 * h
 }
@@ -104,7 +109,11 @@ unsafe extern "C" fn capture(
         }
     };
     let format = text(format);
-    let message = if format == "%s" { text(argument) } else { format.clone() };
+    let message = if format == "%s" {
+        text(argument)
+    } else {
+        format.clone()
+    };
     let host = unsafe { &*(environment as *const Host) };
     host.log.lock().unwrap().push(LogLine {
         environment: environment as usize,
@@ -127,7 +136,9 @@ impl Raw {
     pub fn new() -> Raw {
         let import = import();
         let binding = import.binding("DoubleHelicalGear").expect("binding");
-        let host = Box::new(Host { log: Mutex::new(Vec::new()) });
+        let host = Box::new(Host {
+            log: Mutex::new(Vec::new()),
+        });
         let logger: raw::fmi2CallbackLogger = Some(unsafe {
             std::mem::transmute::<
                 unsafe extern "C" fn(
@@ -155,7 +166,12 @@ impl Raw {
             stepFinished: None,
             componentEnvironment: &*host as *const Host as *mut std::ffi::c_void,
         });
-        Raw { import, binding, host, callbacks }
+        Raw {
+            import,
+            binding,
+            host,
+            callbacks,
+        }
     }
 
     pub fn guid(&self) -> CString {

@@ -1,0 +1,102 @@
+//! One Dormand-Prince step and the choice of the first step size.
+
+use super::integrator::Integrator;
+use super::tableau::*;
+use super::OdeSystem;
+
+impl<const N: usize> Integrator<N> {
+    /// One Dormand-Prince step of size h from (t, y) to t1 (= t + h up to round-off):
+    /// stages into `k`, the result into `y_new`, `f_new`. Returns the scaled RMS error.
+    pub(super) fn try_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) -> f64 {
+        let (t, y, k1) = (self.t, &self.y, &self.f);
+        let mut tmp = [0.0; N];
+        let [k2, k3, k4, k5, k6] = &mut self.k;
+        for i in 0..N {
+            tmp[i] = y[i] + h * A21 * k1[i];
+        }
+        sys.rhs(t + C2 * h, &tmp, k2);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        sys.rhs(t + C3 * h, &tmp, k3);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        sys.rhs(t + C4 * h, &tmp, k4);
+        for i in 0..N {
+            tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        sys.rhs(t + C5 * h, &tmp, k5);
+        for i in 0..N {
+            tmp[i] =
+                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        sys.rhs(t1, &tmp, k6);
+        for i in 0..N {
+            self.y_new[i] =
+                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        sys.rhs(t1, &self.y_new, &mut self.f_new);
+        self.stats.rhs_evals += 6;
+        let mut sum = 0.0;
+        for i in 0..N {
+            let e = h
+                * (E1 * k1[i]
+                    + E3 * k3[i]
+                    + E4 * k4[i]
+                    + E5 * k5[i]
+                    + E6 * k6[i]
+                    + E7 * self.f_new[i]);
+            let scaled = e * self.inv_tol[i];
+            sum += scaled * scaled;
+        }
+        (sum / N as f64).sqrt()
+    }
+
+    /// Hairer & Wanner's starting step: an explicit Euler guess refined by the second
+    /// derivative, in the scaled norm (one extra rhs evaluation).
+    pub(super) fn initial_step<S: OdeSystem<N>>(&mut self, sys: &S, t_end: f64) -> f64 {
+        let norm = |v: &[f64; N]| {
+            let s: f64 = v
+                .iter()
+                .zip(self.inv_tol.iter())
+                .map(|(x, w)| (x * w) * (x * w))
+                .sum();
+            (s / N as f64).sqrt()
+        };
+        let span = t_end - self.t;
+        let d0 = norm(&self.y);
+        let d1 = norm(&self.f);
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6 * span
+        } else {
+            0.01 * d0 / d1
+        };
+        if self.settings.h_max > 0.0 {
+            h0 = h0.min(self.settings.h_max);
+        }
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = self.y[i] + h0 * self.f[i];
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(self.t + h0, &y1, &mut f1);
+        self.stats.rhs_evals += 1;
+        let mut diff = [0.0; N];
+        for i in 0..N {
+            diff[i] = f1[i] - self.f[i];
+        }
+        let d2 = norm(&diff) / h0;
+        let curvature = d1.max(d2);
+        let h1 = if curvature.is_finite() && curvature > 1e-15 {
+            (0.01 / curvature).powf(0.2)
+        } else {
+            (h0 * 1e-3).max(1e-6 * span)
+        };
+        let mut h = (100.0 * h0).min(h1);
+        if self.settings.h_max > 0.0 {
+            h = h.min(self.settings.h_max);
+        }
+        h.max(self.settings.h_min)
+    }
+}
