@@ -231,7 +231,7 @@ def run_chunk(fmu, chunk, fixed, param, plan):
 
 def write_statistics(points, column, path):
     with open(path, "w") as f:
-        header = ["sweep", "segment", "point", column, "speed_rpm"]
+        header = ["sweep", "segment", "point", "parameter", "value", "speed_rpm"]
         for h in ("l", "r"):
             header += [
                 f"rms_force_{h}",
@@ -243,7 +243,7 @@ def write_statistics(points, column, path):
         header += ["dynamic_factor", "simulated_seconds"]
         f.write(",".join(header) + "\n")
         for p in points:
-            row = ["independent", p["index"], p["index"], repr(p["value"]), repr(p["speed_rpm"])]
+            row = ["independent", p["index"], p["index"], column, repr(p["value"]), repr(p["speed_rpm"])]
             for s in p["statistics"]:
                 row += [
                     repr(s[k])
@@ -263,13 +263,13 @@ def write_statistics(points, column, path):
 def write_poincare(points, column, path):
     with open(path, "w") as f:
         f.write(
-            f"sweep,segment,point,{column},speed_rpm,period,time,delta_l,delta_dot_l,"
+            "sweep,segment,point,parameter,value,speed_rpm,period,time,delta_l,delta_dot_l,"
             "delta_r,delta_dot_r\n"
         )
         for p in points:
             for period, t, delta_l, delta_r in p["poincare"]:
                 f.write(
-                    f"independent,{p['index']},{p['index']},{p['value']!r},{p['speed_rpm']!r},"
+                    f"independent,{p['index']},{p['index']},{column},{p['value']!r},{p['speed_rpm']!r},"
                     f"{period},{t!r},{delta_l!r},nan,{delta_r!r},nan\n"
                 )
 

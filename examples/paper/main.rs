@@ -13,7 +13,7 @@ mod importer;
 mod summary;
 
 use clap::Parser;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser, Debug)]
@@ -70,11 +70,23 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         .progress_chars("=> "),
     );
     bar.set_message("settling");
-    let rec = importer::run_paper_case(&args.fmu, plan, &mut |done, _| {
-        if done == plan.settle_periods + 1 {
-            bar.set_message("recording");
+    // indicatif draws nothing when stderr is not a terminal (a CI log): then print a
+    // line every tenth of the run instead.
+    let lines = !std::io::stderr().is_terminal();
+    let rec = importer::run_paper_case(&args.fmu, plan, &mut |done, total| {
+        let phase = if done <= plan.settle_periods {
+            "settling"
+        } else {
+            "recording"
+        };
+        if lines {
+            if done % (total / 10).max(1) == 0 || done == total {
+                eprintln!("{phase}: {done}/{total} mesh periods");
+            }
+        } else {
+            bar.set_message(phase);
+            bar.set_position(done as u64);
         }
-        bar.set_position(done as u64);
     })?;
     bar.finish_with_message("simulated");
     let simulated = started.elapsed();

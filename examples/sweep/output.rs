@@ -1,4 +1,5 @@
-//! The CSV files of a sweep. `sweep_dask.py` writes the same columns, so the two kinds of
+//! The CSV files of a sweep (`parameter` names the swept parameter's column: `speed_rpm`,
+//! `T_p` or the FMI name). `sweep_dask.py` writes the same columns, so the two kinds of
 //! run can be compared and plotted alike. Numbers are written in shortest round-trip form.
 
 use crate::engine::Point;
@@ -10,7 +11,7 @@ const HELIX: [&str; 2] = ["l", "r"];
 /// Per-point statistics, one row per point.
 pub fn write_statistics(points: &[Point], column: &str, path: &Path) -> std::io::Result<()> {
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-    write!(out, "sweep,segment,point,{column},speed_rpm")?;
+    write!(out, "sweep,segment,point,parameter,value,speed_rpm")?;
     for h in HELIX {
         write!(
             out,
@@ -22,7 +23,7 @@ pub fn write_statistics(points: &[Point], column: &str, path: &Path) -> std::io:
     for p in points {
         write!(
             out,
-            "{},{},{},{:e},{:e}",
+            "{},{},{},{column},{:e},{:e}",
             p.direction.label(),
             p.segment,
             p.index,
@@ -53,14 +54,14 @@ pub fn write_poincare(points: &[Point], column: &str, path: &Path) -> std::io::R
     let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(
         out,
-        "sweep,segment,point,{column},speed_rpm,period,time,delta_l,delta_dot_l,delta_r,\
-         delta_dot_r"
+        "sweep,segment,point,parameter,value,speed_rpm,period,time,delta_l,delta_dot_l,\
+         delta_r,delta_dot_r"
     )?;
     for p in points {
         for q in &p.poincare {
             writeln!(
                 out,
-                "{},{},{},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e}",
+                "{},{},{},{column},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e}",
                 p.direction.label(),
                 p.segment,
                 p.index,

@@ -21,7 +21,12 @@ impl Default for Controller {
     /// current error (0.2 - 0.75 beta) falls to beta and a run of small errors shrinks
     /// the step without bound.
     fn default() -> Self {
-        Controller { safety: 0.9, beta: 0.08, shrink_limit: 0.2, grow_limit: 10.0 }
+        Controller {
+            safety: 0.9,
+            beta: 0.08,
+            shrink_limit: 0.2,
+            grow_limit: 10.0,
+        }
     }
 }
 

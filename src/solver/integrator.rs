@@ -406,8 +406,13 @@ impl<const N: usize> Integrator<N> {
     }
 }
 
+/// Branch-free: x * 0 is 0 for finite x and NaN otherwise.
 pub(super) fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    let mut partial = [0.0; 4];
+    for (i, x) in v.iter().enumerate() {
+        partial[i % 4] += x * 0.0;
+    }
+    partial.iter().sum::<f64>() == 0.0
 }
 
 pub(super) fn sign_bits(g: &[f64]) -> u32 {

@@ -38,19 +38,28 @@ impl<const N: usize> Integrator<N> {
         }
         sys.rhs(t1, &self.y_new, &mut self.f_new);
         self.stats.rhs_evals += 6;
-        let mut sum = 0.0;
-        for i in 0..N {
-            let e = h
-                * (E1 * k1[i]
-                    + E3 * k3[i]
-                    + E4 * k4[i]
-                    + E5 * k5[i]
-                    + E6 * k6[i]
-                    + E7 * self.f_new[i]);
-            let scaled = e * self.inv_tol[i];
-            sum += scaled * scaled;
+        // Four partial sums: a single running sum is a chain of dependent additions
+        // that the compiler may not reorder, and it was the slowest part of a step.
+        let f_new = &self.f_new;
+        let inv_tol = &self.inv_tol;
+        let scaled = |i: usize| {
+            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f_new[i])
+                * inv_tol[i]
+        };
+        let mut partial = [0.0; 4];
+        let mut i = 0;
+        while i + 4 <= N {
+            for (j, p) in partial.iter_mut().enumerate() {
+                let e = scaled(i + j);
+                *p += e * e;
+            }
+            i += 4;
         }
-        (sum / N as f64).sqrt()
+        for i in i..N {
+            let e = scaled(i);
+            partial[0] += e * e;
+        }
+        ((partial[0] + partial[1] + (partial[2] + partial[3])) / N as f64).sqrt()
     }
 
     /// Hairer & Wanner's starting step: an explicit Euler guess refined by the second
