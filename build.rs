@@ -7,6 +7,8 @@
 //!
 //! The helpers live in `modelDescription/build/`, beside the data they read.
 
+#[path = "modelDescription/build/markdown.rs"]
+mod markdown;
 #[path = "modelDescription/build/package.rs"]
 mod package;
 #[path = "modelDescription/build/spec.rs"]
@@ -46,6 +48,10 @@ fn run() -> Result<(), String> {
     let table = table::rust_table(&spec, &guid)?;
     write(&out_dir.join("variables.rs"), &table)?;
     write(&out_dir.join("modelDescription.xml"), &model_description)?;
+    write(
+        &out_dir.join("variables.md"),
+        &markdown::variables_table(&spec),
+    )?;
 
     let target = package::target_dir(&manifest_dir);
     let fmu_path = target.join("fmu").join(format!("{}.fmu", spec.model.name));

@@ -7,7 +7,6 @@ the same, so the statistics and Poincare deflections must agree to round-off.
 
 import csv
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path
