@@ -328,10 +328,10 @@ def main(argv=None):
     parser.add_argument("--from", dest="start", type=float, default=3000.0)
     parser.add_argument("--to", dest="stop", type=float, default=9000.0)
     parser.add_argument("--points", type=int, default=200)
-    parser.add_argument("--first-settle-periods", type=int, default=400,
+    parser.add_argument("--first-settle-periods", type=int, default=1000,
                         help="mesh periods settled from the equilibrium before recording")
-    parser.add_argument("--record-periods", type=int, default=50)
-    parser.add_argument("--samples-per-period", type=int, default=16)
+    parser.add_argument("--record-periods", type=int, default=150)
+    parser.add_argument("--samples-per-period", type=int, default=32)
     parser.add_argument("--rtol", type=float, default=1e-6)
     parser.add_argument("--set", dest="fixed", action="append", default=[], type=parse_assignment,
                         metavar="NAME=VALUE", help="a fixed parameter (repeatable)")

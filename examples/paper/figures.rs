@@ -62,6 +62,12 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 /// Tick labels with as many decimals as the axis span needs, and never "-0".
 fn tick(value: f64, span: f64) -> String {
     let decimals = (1.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 8.0) as usize;
+    // A tick meant to be zero arrives as round-off.
+    let value = if value.abs() < 1e-9 * span.abs() {
+        0.0
+    } else {
+        value
+    };
     if decimals > 4 {
         return if value == 0.0 {
             "0".to_string()

@@ -123,9 +123,16 @@ impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu, ImportError> {
         let import: Fmi2Import = fmi::import::from_path(path)
             .map_err(|e| ImportError(format!("cannot import {}: {e}", path.display())))?;
-        let instance = import
-            .instantiate_cs("paper", false, false)
-            .map_err(|e| ImportError(format!("fmi2Instantiate failed: {e}")))?;
+        let instance = import.instantiate_cs("paper", false, false).map_err(|e| {
+            // The fmi crate routes the FMU's own message to the `log` facade, which
+            // this example does not install; name the usual causes instead.
+            ImportError(format!(
+                "fmi2Instantiate of {} failed ({e}): a stale FMU whose GUID no longer \
+                     matches its binary, or a binary that cannot load; rebuild with \
+                     `cargo build --release`",
+                path.display()
+            ))
+        })?;
         let outputs = import
             .model_description()
             .model_variables

@@ -1,6 +1,6 @@
 //! The PNG figures of a sweep: the bifurcation diagram (Poincare mesh deflection of each
 //! helix against the swept parameter, up and down sweeps in two colours, the backlash
-//! limits +-b_n dashed) and the dynamic factor with the contact-loss and back-side
+//! limit b_n dashed, and -b_n when the points reach it) and the dynamic factor with the contact-loss and back-side
 //! fractions against the swept parameter.
 
 use crate::engine::{Direction, Point};
@@ -58,7 +58,7 @@ fn bifurcation_panel(
         points
             .iter()
             .flat_map(|p| p.poincare.iter().map(move |q| q.deflection[helix] * um))
-            .chain([-half_backlash * um, half_backlash * um]),
+            .chain([half_backlash * um]),
     );
     let name = ["left", "right"][helix];
     let mut chart = ChartBuilder::on(area)
@@ -69,7 +69,8 @@ fn bifurcation_panel(
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(70)
-        .build_cartesian_2d(x.clone(), y)?;
+        .build_cartesian_2d(x.clone(), y.clone())?;
+    let y_range = y;
     chart
         .configure_mesh()
         .x_desc(x_label)
@@ -77,8 +78,11 @@ fn bifurcation_panel(
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
         .draw()?;
-    for sign in [-1.0, 1.0] {
-        let level = sign * half_backlash * um;
+    // The drive-side limit always shows; the back-side one only when points reach it.
+    for level in [-half_backlash * um, half_backlash * um] {
+        if !y_range.contains(&level) {
+            continue;
+        }
         chart.draw_series(DashedLineSeries::new(
             [(x.start, level), (x.end, level)],
             6,

@@ -58,16 +58,16 @@ struct Args {
     #[arg(long, default_value_t = 1)]
     segments: usize,
     /// Mesh periods settled before recording a point that continues from the previous.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 300)]
     settle_periods: usize,
     /// Mesh periods settled before recording a point that starts from the equilibrium.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 1000)]
     first_settle_periods: usize,
     /// Mesh periods recorded per point (one Poincare point per period).
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 150)]
     record_periods: usize,
     /// Samples per mesh period for the statistics.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 32)]
     samples_per_period: usize,
     /// A fixed parameter, NAME=VALUE with its FMI name (repeatable).
     #[arg(long = "set", value_parser = parameters::parse_assignment)]

@@ -168,7 +168,9 @@ impl GearModel {
         }
         let sv = a.clone().singular_values();
         let (smax, smin) = (sv.max(), sv.min());
-        if !(smin > 1e-12 * smax) {
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN singular value is singular too
+        let singular = !(smin > 1e-12 * smax);
+        if singular {
             return Err(singular_message(p));
         }
         let sol = a.lu().solve(&rhs).ok_or_else(|| singular_message(p))?;

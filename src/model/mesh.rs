@@ -36,6 +36,7 @@ pub const HAND: [f64; 2] = [1.0, -1.0];
 const FAST_TRIG_LIMIT: f64 = 1.3e7;
 
 /// sin and cos of k pi / 32, k = 0..63 (correctly rounded).
+#[allow(clippy::approx_constant)] // the entries at pi/4 are 1/sqrt(2), on purpose
 static TABLE: [(f64, f64); 64] = [
     (0.0, 1.0),
     (0.0980171403295606, 0.9951847266721969),
@@ -110,6 +111,7 @@ static TABLE: [(f64, f64); 64] = [
 /// Within 2 ulp of the library for |x| < 1.3e7 (the mesh phase of 14 minutes at
 /// 5000 rpm); beyond that it calls `f64::sin_cos`.
 #[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN takes the library path
 pub fn sin_cos(x: f64) -> (f64, f64) {
     const INV_STEP: f64 = 10.185916357881302; // 32 / pi
     const STEP_1: f64 = 0.09817477129399776; // pi / 32 in three parts of 26, 26, 53 bits

@@ -1,0 +1,61 @@
+//! libFuzzer target: the bytes are a call sequence (tests/reliability_support/ops.rs) made
+//! against the FMU functions linked into this binary, so that coverage guides the search;
+//! a broken property (tests/reliability_support/sequence.rs) aborts the run.
+#![no_main]
+
+#[path = "../../tests/reliability_support/mod.rs"]
+mod reliability_support;
+
+use double_helical_gear::fmi2::table::{self, Causality, Kind};
+use libfuzzer_sys::fuzz_target;
+use reliability_support::exports::Exports;
+use reliability_support::ops;
+use reliability_support::sequence::Runner;
+use std::ffi::CString;
+use std::sync::OnceLock;
+
+struct Setup {
+    exports: Exports,
+    known_vrs: Vec<u32>,
+    real_outputs: Vec<u32>,
+    max_steps_vr: u32,
+}
+
+fn setup() -> &'static Setup {
+    static SETUP: OnceLock<Setup> = OnceLock::new();
+    SETUP.get_or_init(|| {
+        let vr_of = |name: &str| {
+            table::VARIABLES
+                .iter()
+                .find(|v| v.name == name)
+                .map(|v| v.vr)
+                .expect("solver.maxSteps")
+        };
+        Setup {
+            exports: Exports::linked(),
+            known_vrs: table::VARIABLES.iter().map(|v| v.vr).collect(),
+            real_outputs: table::VARIABLES
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .filter(|v| matches!(v.kind, Kind::RealOutput(_)))
+                .map(|v| v.vr)
+                .collect(),
+            max_steps_vr: vr_of("solver.maxSteps"),
+        }
+    })
+}
+
+fuzz_target!(|data: &[u8]| {
+    let s = setup();
+    let calls = ops::decode(data, &s.known_vrs);
+    let mut runner = Runner::new(
+        &s.exports,
+        CString::new(table::GUID).unwrap(),
+        s.known_vrs.clone(),
+        s.real_outputs.clone(),
+        s.max_steps_vr,
+    );
+    if let Err(violation) = runner.run(&calls) {
+        panic!("{violation}");
+    }
+});

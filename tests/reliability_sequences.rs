@@ -1,0 +1,106 @@
+//! Property test of the C interface: random call sequences of every exported function
+//! with wrong arguments (NULL pointers, huge counts, unknown value references, NaN and
+//! infinite values, bad step sizes and communication points, altered serialized states,
+//! calls after another instance was freed), through the packaged library. After every
+//! call: no fmi2Fatal, a status the standard allows in that state, nothing changed by a
+//! refused call, every error logged with its category and the instance's name, finite
+//! outputs from an instance that answered OK (tests/reliability_support/).
+
+mod fmu_support;
+mod reliability_support;
+
+use proptest::prelude::*;
+use reliability_support::exports::Exports;
+use reliability_support::ops;
+use reliability_support::sequence::{Runner, Tally};
+use std::ffi::CString;
+use std::sync::Mutex;
+
+/// Sequences per run: enough to reach every function in every state many times, few
+/// enough for the suite (about 10 s in release mode on one core).
+const CASES: u32 = 300;
+
+struct Library {
+    _import: fmi::fmi2::import::Fmi2Import,
+    binding: fmi_sys::fmi2::Fmi2Binding,
+    guid: CString,
+    known_vrs: Vec<u32>,
+    real_outputs: Vec<u32>,
+    max_steps_vr: u32,
+}
+
+fn library() -> Library {
+    use fmi::traits::FmiImport;
+    let import = fmu_support::import();
+    let binding = import.binding("DoubleHelicalGear").expect("binding");
+    let md = import.model_description();
+    let known_vrs = md.model_variables.variables.iter().map(|v| v.value_reference).collect();
+    let real_outputs = fmu_support::output_names(&import)
+        .iter()
+        .map(|n| fmu_support::vr(&import, n))
+        .collect();
+    Library {
+        guid: CString::new(md.guid.clone()).unwrap(),
+        known_vrs,
+        real_outputs,
+        max_steps_vr: fmu_support::vr(&import, "solver.maxSteps"),
+        binding,
+        _import: import,
+    }
+}
+
+static TOTAL: Mutex<Tally> = Mutex::new(Tally {
+    calls: 0,
+    ok: 0,
+    error: 0,
+    discard: 0,
+    steps_ok: 0,
+    instances: 0,
+    log_lines: 0,
+});
+
+fn add(total: &mut Tally, t: &Tally) {
+    total.calls += t.calls;
+    total.ok += t.ok;
+    total.error += t.error;
+    total.discard += t.discard;
+    total.steps_ok += t.steps_ok;
+    total.instances += t.instances;
+    total.log_lines += t.log_lines;
+}
+
+#[test]
+fn random_call_sequences_keep_every_property() {
+    let lib = library();
+    let exports = Exports::of_library(&lib.binding);
+    assert_eq!(exports.missing(), Vec::<&str>::new(), "every function exported");
+    let config = ProptestConfig {
+        cases: CASES,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    };
+    let started = std::time::Instant::now();
+    proptest!(config, |(bytes in prop::collection::vec(any::<u8>(), 0..1200))| {
+        let calls = ops::decode(&bytes, &lib.known_vrs);
+        let mut runner = Runner::new(
+            &exports,
+            lib.guid.clone(),
+            lib.known_vrs.clone(),
+            lib.real_outputs.clone(),
+            lib.max_steps_vr,
+        );
+        let result = runner.run(&calls);
+        add(&mut TOTAL.lock().unwrap(), &runner.tally);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+    });
+    let total = *TOTAL.lock().unwrap();
+    println!(
+        "{{\"sequences\": {CASES}, \"seconds\": {:.2}, \"tally\": \"{total:?}\"}}",
+        started.elapsed().as_secs_f64()
+    );
+    // The harness reached the interesting states: instances were made and stepped, and
+    // steps were both completed and discarded.
+    assert!(total.instances >= u64::from(CASES), "{total:?}");
+    assert!(total.steps_ok >= u64::from(CASES), "{total:?}");
+    assert!(total.discard > 0, "{total:?}");
+}

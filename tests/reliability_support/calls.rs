@@ -1,0 +1,217 @@
+//! Each call of a sequence made through the C interface, with what the harness expects
+//! of it and how its books follow.
+
+use super::model::*;
+use super::ops::{Call, StateSource, Type, Values, INTEGERS};
+use super::sequence::{Runner, Violation, STEP_BUDGET};
+use fmi_sys::fmi2 as h;
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+/// Real values as the C types of the other variable types.
+fn integer(v: f64) -> i32 {
+    INTEGERS[(v.to_bits() % INTEGERS.len() as u64) as usize]
+}
+
+/// The arrays of a Get or Set call: (vrs, n), with NULL for a count without arrays.
+pub fn arrays(values: &Values) -> (*const u32, usize, Vec<f64>) {
+    match values {
+        Values::Given { vrs, values } => (vrs.as_ptr(), vrs.len(), values.clone()),
+        Values::NullArrays { count } => (null(), *count, Vec::new()),
+    }
+}
+
+impl Runner<'_> {
+    pub fn call(&mut self, call: &Call) -> Result<(), Violation> {
+        let f = self.fmu;
+        match call {
+            Call::Instantiate { .. } => return self.instantiate(call),
+            Call::Platform => {
+                let platform = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetTypesPlatform.unwrap())()) };
+                let version = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetVersion.unwrap())()) };
+                if platform.to_bytes() != b"default" || version.to_bytes() != b"2.0" {
+                    return Err(format!("platform {platform:?}, version {version:?}"));
+                }
+                return Ok(());
+            }
+            Call::Free(target) => {
+                unsafe { (f.fmi2FreeInstance.unwrap())(self.component(*target)) };
+                if let Some(slot) = target {
+                    self.instances[*slot] = None;
+                }
+                let log = self.host.take();
+                return match log.is_empty() {
+                    true => Ok(()),
+                    false => Err(format!("fmi2FreeInstance logged {log:?}")),
+                };
+            }
+            _ => {}
+        }
+        let target = target_of(call);
+        let c = self.component(target);
+        let before = self.snapshot(target);
+        let (function, status, refusal_may_change) = self.perform(call, c)?;
+        if status == ERROR && !refusal_may_change {
+            if let (Some(before), Some(after)) = (before, self.snapshot(target)) {
+                if before != after {
+                    return Err(format!("{function} answered fmi2Error but changed the state"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The instance's serialized FMU state, to show that a refused call changed nothing.
+    fn snapshot(&mut self, target: Option<usize>) -> Option<Vec<u8>> {
+        let c = self.component(target);
+        if c.is_null() {
+            return None;
+        }
+        let f = self.fmu;
+        let mut state: h::fmi2FMUstate = null_mut();
+        let mut size = 0;
+        let bytes = unsafe {
+            ((f.fmi2GetFMUstate.unwrap())(c, &mut state) == OK
+                && (f.fmi2SerializedFMUstateSize.unwrap())(c, state, &mut size) == OK)
+                .then(|| {
+                    let mut bytes = vec![0u8; size];
+                    (f.fmi2SerializeFMUstate.unwrap())(c, state, bytes.as_mut_ptr().cast(), size);
+                    bytes
+                })
+        };
+        unsafe { (f.fmi2FreeFMUstate.unwrap())(c, &mut state) };
+        self.host.take();
+        bytes
+    }
+
+    fn instantiate(&mut self, call: &Call) -> Result<(), Violation> {
+        let Call::Instantiate { slot, null_name, fmu_type, guid, resource, callbacks, logging_on } =
+            *call
+        else {
+            unreachable!()
+        };
+        if let Some(old) = self.instances[slot].take() {
+            unsafe { (self.fmu.fmi2FreeInstance.unwrap())(old.component) };
+        }
+        self.serial += 1;
+        let name = format!("slot{slot} %s%n #{}", self.serial);
+        let mut name_c = CString::new(name.clone()).unwrap();
+        let wrong_guid = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+        let other_scheme = CString::new("ftp:nowhere/x").unwrap();
+        let functions = self.host.callbacks(callbacks != 6);
+        let created = unsafe {
+            (self.fmu.fmi2Instantiate.unwrap())(
+                if null_name { null() } else { name_c.as_ptr() },
+                fmu_type,
+                match guid {
+                    0..=5 => self.guid.as_ptr(),
+                    6 => wrong_guid.as_ptr(),
+                    _ => null(),
+                },
+                match resource {
+                    0 | 1 => self.resource.as_ptr(),
+                    2 => null(),
+                    _ => other_scheme.as_ptr(),
+                },
+                if callbacks == 7 { null() } else { &functions },
+                0,
+                logging_on as h::fmi2Boolean,
+            )
+        };
+        // The FMU copies the name: the host's buffer may change right after.
+        unsafe { name_c.as_bytes_mut().fill(b'x') };
+        let log = self.host.take();
+        let valid = !null_name && fmu_type == 1 && guid <= 5 && callbacks != 7;
+        if created.is_null() == valid {
+            return Err(format!("fmi2Instantiate returned {created:?}; log {log:?}"));
+        }
+        if created.is_null() {
+            let logged = log.iter().any(|l| l.status == ERROR && l.category == CATEGORIES[0]);
+            if callbacks != 6 && callbacks != 7 && !logged {
+                return Err(format!("refused instantiation not logged: {log:?}"));
+            }
+            return Ok(());
+        }
+        if let Some(line) = log.iter().find(|l| l.instance != name || !logging_on) {
+            return Err(format!("instantiation logged {line:?}"));
+        }
+        self.tally.instances += 1;
+        self.instances[slot] = Some(Instance {
+            component: created,
+            name,
+            phase: Phase::Instantiated,
+            categories: [true, logging_on, logging_on, logging_on],
+            time: 0.0,
+            bounded: false,
+        });
+        self.bound_steps(Some(slot))
+    }
+
+    /// Sets `solver.maxSteps` to the budget (in `instantiated`).
+    pub fn bound_steps(&mut self, target: Option<usize>) -> Result<(), Violation> {
+        let c = self.component(target);
+        let status =
+            unsafe { (self.fmu.fmi2SetInteger.unwrap())(c, &self.max_steps_vr, 1, &STEP_BUDGET) };
+        self.host.take();
+        if status != OK {
+            return Err(format!("setting solver.maxSteps answered {status}"));
+        }
+        self.instance(target).bounded = true;
+        Ok(())
+    }
+}
+
+pub fn target_of(call: &Call) -> Option<usize> {
+    use Call::*;
+    match call {
+        SetDebugLogging { target, .. }
+        | SetupExperiment { target, .. }
+        | Get { target, .. }
+        | Set { target, .. }
+        | GetState { target, .. }
+        | SetState { target, .. }
+        | FreeState { target, .. }
+        | SerializedSize { target, .. }
+        | Serialize { target, .. }
+        | Deserialize { target, .. }
+        | DoStep { target, .. }
+        | InputDerivatives { target, .. }
+        | StatusQuery { target, .. }
+        | Unsupported { target, .. } => *target,
+        EnterInitialization(t) | ExitInitialization(t) | Terminate(t) | Reset(t) | Free(t) => *t,
+        Instantiate { .. } | Platform => None,
+    }
+}
+
+/// The bytes a Deserialize call hands the FMU, and whether they are a state as saved.
+pub fn state_bytes(runner: &Runner, source: &StateSource) -> (Vec<u8>, bool, Phase, f64) {
+    let buffer = |b: usize| runner.buffers[b].clone();
+    match source {
+        StateSource::Buffer(b) => match buffer(*b) {
+            Some((bytes, phase, time)) => (bytes, true, phase, time),
+            None => (Vec::new(), false, Phase::Error, f64::NAN),
+        },
+        StateSource::Truncated { buffer: b, keep } => {
+            let mut bytes = buffer(*b).map(|x| x.0).unwrap_or_default();
+            bytes.truncate(*keep);
+            (bytes, false, Phase::Error, f64::NAN)
+        }
+        StateSource::Flipped { buffer: b, at, xor } => {
+            let mut bytes = buffer(*b).map(|x| x.0).unwrap_or_default();
+            if !bytes.is_empty() {
+                let at = at % bytes.len();
+                bytes[at] ^= xor;
+            }
+            (bytes, false, Phase::Error, f64::NAN)
+        }
+        StateSource::Bytes(bytes) => (bytes.clone(), false, Phase::Error, f64::NAN),
+    }
+}
+
+pub fn value_type_arrays(of: Type, values: &[f64]) -> (Vec<f64>, Vec<i32>, Vec<CString>) {
+    let texts = values.iter().map(|v| CString::new(format!("{v}")).unwrap()).collect();
+    match of {
+        Type::Boolean => (Vec::new(), values.iter().map(|v| (v.to_bits() % 3) as i32).collect(), texts),
+        _ => (values.to_vec(), values.iter().map(|&v| integer(v)).collect(), texts),
+    }
+}

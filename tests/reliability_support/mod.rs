@@ -1,0 +1,12 @@
+//! The call-sequence harness shared by the property test (through the packaged library)
+//! and the fuzz target (through the linked crate): see docs/reliability.md.
+#![allow(dead_code)]
+
+pub mod calls;
+pub mod exports;
+pub mod host;
+pub mod model;
+pub mod ops;
+pub mod perform;
+pub mod sequence;
+pub mod state_calls;

@@ -1,0 +1,94 @@
+//! What the harness expects of the FMU: the FMI 2.0 Co-Simulation states, the states in
+//! which the standard allows each function (FMI 2.0.4, section 4.2.4), and what an
+//! instance is in the harness's books.
+
+use fmi_sys::fmi2 as h;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+use Phase::*;
+
+impl Phase {
+    /// A simulation exists (after fmi2ExitInitializationMode).
+    pub fn initialized(self) -> bool {
+        matches!(self, StepComplete | StepFailed | Terminated)
+    }
+}
+
+pub const ALL: &[Phase] = &[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
+pub const SETUP: &[Phase] = &[Instantiated];
+pub const INITIALIZATION: &[Phase] = &[InitializationMode];
+pub const STEPPING: &[Phase] = &[StepComplete];
+pub const GETTABLE: &[Phase] = &[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
+pub const SETTABLE: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+pub const TERMINABLE: &[Phase] = &[StepComplete, StepFailed];
+pub const QUERYABLE: &[Phase] = &[StepComplete, StepFailed, Terminated];
+
+pub const OK: h::fmi2Status = h::fmi2Status_fmi2OK;
+pub const DISCARD: h::fmi2Status = h::fmi2Status_fmi2Discard;
+pub const ERROR: h::fmi2Status = h::fmi2Status_fmi2Error;
+pub const FATAL: h::fmi2Status = h::fmi2Status_fmi2Fatal;
+
+pub const CATEGORIES: [&str; 4] = [
+    "logStatusError",
+    "logStatusWarning",
+    "logEvents",
+    "logAll",
+];
+
+/// An instance as the harness knows it.
+pub struct Instance {
+    pub component: h::fmi2Component,
+    pub name: String,
+    pub phase: Phase,
+    /// Enabled log categories, in the order of `CATEGORIES`.
+    pub categories: [bool; 4],
+    /// The FMU's time; NaN when the harness cannot know it (a state from altered bytes).
+    pub time: f64,
+    /// Whether every fmi2DoStep of this instance has a bounded number of solver steps.
+    pub bounded: bool,
+}
+
+/// An FMU state the harness holds, with what it was taken from.
+pub struct Saved {
+    pub pointer: h::fmi2FMUstate,
+    pub phase: Phase,
+    pub time: f64,
+    /// Made by the FMU from an instance the harness knows (not from altered bytes).
+    pub trusted: bool,
+}
+
+/// The documented rule of fmi2SetFMUstate: the phase after it, or None where it refuses.
+pub fn phase_after_restore(current: Phase, saved: Phase) -> Option<Phase> {
+    if current != Error && current.initialized() != saved.initialized() {
+        return None;
+    }
+    Some(
+        if current == Error || (current.initialized() && current != Terminated) {
+            saved
+        } else {
+            current
+        },
+    )
+}
