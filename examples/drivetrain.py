@@ -19,6 +19,7 @@ time and against speed). Needs examples/requirements.txt; the FMU comes from
 `cargo build --release` (target/fmu/DoubleHelicalGear.fmu).
 
     python examples/drivetrain.py [--fmu PATH] [--out DIR] [--start-rpm 2000] [--duration 3]
+                                  [--step 1e-4] [--set NAME=VALUE ...]
 """
 
 import argparse
@@ -33,7 +34,8 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime
 
 REPO = Path(__file__).resolve().parent.parent
 RPM = 60 / (2 * math.pi)
@@ -64,7 +66,7 @@ class Load:
 class GearFmu:
     """The FMU through fmpy's FMU2Slave, with variables by name."""
 
-    def __init__(self, fmu_path, md, start_speed, motor_torque, load_torque):
+    def __init__(self, fmu_path, md, start_speed, motor_torque, load_torque, parameters):
         self.md = md
         self.unzip_dir = extract(fmu_path, unzipdir=tempfile.mkdtemp(prefix="drivetrain-"))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -77,6 +79,7 @@ class GearFmu:
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=0.0)
         self.set_real({"speed": start_speed})
+        self.set_parameters(parameters)
         self.fmu.enterInitializationMode()
         # The equilibrium initial state is computed under these torques.
         self.set_real({"motorTorque": motor_torque, "loadTorque": load_torque})
@@ -86,6 +89,21 @@ class GearFmu:
     def set_real(self, values):
         self.fmu.setReal([self.vr[n] for n in values], list(values.values()))
 
+    def set_parameters(self, parameters):
+        """{name: text} from --set, converted by the variable's type."""
+        types = {v.name: v.type for v in self.md.modelVariables}
+        for name, text in parameters.items():
+            if name not in types:
+                raise SystemExit(f"--set {name}: the FMU has no variable of that name")
+            if types[name] == "Real":
+                self.set_real({name: float(text)})
+            elif types[name] == "Boolean":
+                if text not in ("true", "false"):
+                    raise SystemExit(f"--set {name}={text}: a Boolean is true or false")
+                self.fmu.setBoolean([self.vr[name]], [text == "true"])
+            else:
+                self.fmu.setInteger([self.vr[name]], [int(text)])
+
     def real(self, names):
         return self.fmu.getReal([self.vr[n] for n in names])
 
@@ -93,7 +111,11 @@ class GearFmu:
         return self.fmu.getInteger([self.vr[n] for n in names])
 
     def step(self, h):
-        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
+        try:
+            self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
+        except FMICallException as e:
+            reached = self.fmu.getRealStatus(fmi2LastSuccessfulTime) if e.status == 2 else self.time
+            raise SystemExit(f"the FMU refused the step from t = {self.time} s ({e}); it reached t = {reached} s")
         self.time += h
 
     def close(self):
@@ -106,14 +128,14 @@ RECORDED = ["pinion.w", "gear.w", "mesh.left.F", "mesh.right.F", "mesh.left.Kv",
 COLUMNS = ["time", "motorTorque", "loadTorque", *RECORDED, "mesh.left.contact", "mesh.right.contact"]
 
 
-def run_up(fmu_path, motor, load, start_rpm, duration, step):
+def run_up(fmu_path, motor, load, start_rpm, duration, step, parameters=None):
     """The closed loop; returns the recorded columns and the gear's constants."""
     w0 = start_rpm / RPM
     md = read_model_description(fmu_path)
     start = {v.name: v.start for v in md.modelVariables}
     # Rolling gear speed: r_b / R_b = z_p / z_g.
     w0_gear = w0 * int(start["z_p"]) / int(start["z_g"])
-    gear = GearFmu(fmu_path, md, w0, motor.torque(w0), load.torque(w0_gear))
+    gear = GearFmu(fmu_path, md, w0, motor.torque(w0), load.torque(w0_gear), parameters or {})
     try:
         (z_p,) = gear.integer(["z_p"])
         w_n, m_p, m_g, r, R, r_b, R_b = gear.real(["w_n", "m_p", "m_g", "r", "R", "r_b", "R_b"])
@@ -166,7 +188,15 @@ def summarize(data, constants, step):
     }
 
 
-def plot(data, summary, out):
+def envelope(values, window):
+    """Max and min over consecutive windows of samples: the samples at the communication
+    points alias the mesh frequency, their envelope shows the vibration amplitude."""
+    n = len(values) // window * window
+    blocks = values[:n].reshape(-1, window)
+    return blocks.max(axis=1), blocks.min(axis=1), slice(window // 2, n, window)
+
+
+def plot(data, summary, out, window=20):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -177,16 +207,19 @@ def plot(data, summary, out):
         fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
         axes[0].plot(x, rpm, lw=0.8)
         axes[0].set_ylabel("pinion speed (rpm)")
-        for side in ["left", "right"]:
-            axes[1].plot(x, data[f"mesh.{side}.F"] / 1e3, lw=0.3, label=f"{side} helix")
-            axes[2].plot(x, data[f"mesh.{side}.Kv"], lw=0.3, label=f"{side} helix")
+        for side, color in [("left", "tab:blue"), ("right", "tab:orange")]:
+            for ax, column, scale in [(axes[1], f"mesh.{side}.F", 1e-3), (axes[2], f"mesh.{side}.Kv", 1.0)]:
+                ax.plot(x, data[column] * scale, lw=0.2, color=color, alpha=0.25)
+                high, low, at = envelope(data[column] * scale, window)
+                ax.plot(x[at], high, lw=1.0, color=color, label=f"{side} helix, max/min per {window} samples")
+                ax.plot(x[at], low, lw=1.0, color=color)
         axes[1].set_ylabel("normal mesh force (kN)")
         axes[2].set_ylabel("dynamic factor K_v")
         axes[2].set_xlabel(label)
         if x is rpm:
             for ax in axes[1:]:
                 ax.axvline(summary["resonance_rpm"], color="k", ls="--", lw=0.8, label="w_h = w_n")
-        axes[2].legend(loc="upper left")
+        axes[2].legend(loc="upper left", fontsize="small")
         fig.suptitle(
             f"Run-up {summary['start_rpm']:.0f} -> {summary['end_rpm']:.0f} rpm: "
             f"peak K_v {summary['peak_dynamic_factor']:.2f} at {summary['rpm_at_peak_dynamic_factor']:.0f} rpm"
@@ -212,7 +245,12 @@ def main(argv=None):
     parser.add_argument("--start-rpm", type=float, default=2000.0, help="initial pinion speed")
     parser.add_argument("--duration", type=float, default=3.0, help="simulated time (s)")
     parser.add_argument("--step", type=float, default=1e-4, help="communication step (s)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="set an FMU parameter, e.g. --set dampingInBacklash=false (repeatable)")
     args = parser.parse_args(argv)
+    parameters = dict(item.split("=", 1) for item in args.set if "=" in item)
+    if len(parameters) != len(args.set):
+        parser.error("--set takes NAME=VALUE")
     if not Path(args.fmu).is_file():
         parser.error(f"no FMU at {args.fmu}: build it with `cargo build --release` or pass --fmu")
     if args.duration <= 0 or args.step <= 0:
@@ -220,7 +258,7 @@ def main(argv=None):
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    data, constants = run_up(args.fmu, Motor(), Load(), args.start_rpm, args.duration, args.step)
+    data, constants = run_up(args.fmu, Motor(), Load(), args.start_rpm, args.duration, args.step, parameters)
     summary = summarize(data, constants, args.step)
     write_csv(data, out / "drivetrain.csv")
     plot(data, summary, out)

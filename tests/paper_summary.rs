@@ -6,6 +6,8 @@
 mod analysis;
 #[path = "../examples/paper/figures.rs"]
 mod figures;
+#[path = "../examples/paper/forces.rs"]
+mod forces;
 #[path = "../examples/paper/importer.rs"]
 mod importer;
 #[path = "../examples/paper/summary.rs"]
@@ -285,7 +287,7 @@ fn figures_render_from_a_recording_with_contact_loss() {
     let figure3 = dir.join("figure3.png");
     let forces = dir.join("forces.png");
     figures::coordinate_figure(&rec, 3, "pinion.left.y", "pinion, y direction", &figure3).unwrap();
-    figures::force_figure(&rec, 4, &forces).unwrap();
+    forces::force_figure(&rec, 4, &forces).unwrap();
     for path in [figure3, forces] {
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(

@@ -9,6 +9,7 @@
 
 mod analysis;
 mod figures;
+mod forces;
 mod importer;
 mod summary;
 
@@ -113,7 +114,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     for (((figure, coordinate), title), file) in summary::FIGURES.iter().zip(titles).zip(files) {
         figures::coordinate_figure(&rec, *figure, coordinate, title, &args.out.join(file))?;
     }
-    figures::force_figure(&rec, 4, &args.out.join("mesh_forces.png"))?;
+    forces::force_figure(&rec, 4, &args.out.join("mesh_forces.png"))?;
 
     print!("{}", summary::table(&summary));
     println!(

@@ -23,8 +23,11 @@ def drivetrain():
 @pytest.fixture(scope="module")
 def run(drivetrain, fmu_path, work_dir):
     out = work_dir / "drivetrain"
+    # A 1e-4 s communication step takes the solver some tens of steps; the guard turns a
+    # solver that stops making progress into a refused step (a failure) instead of a hang.
     summary = drivetrain.main(
-        ["--fmu", fmu_path, "--out", str(out), "--start-rpm", str(START_RPM), "--duration", str(DURATION)]
+        ["--fmu", fmu_path, "--out", str(out), "--start-rpm", str(START_RPM), "--duration", str(DURATION),
+         "--set", "solver.maxSteps=200000"]
     )
     data = np.genfromtxt(out / "drivetrain.csv", delimiter=",", names=True, deletechars="")
     return summary, data, out
@@ -64,5 +67,17 @@ def test_speed_gain_is_the_impulse_of_the_net_torque(run):
 
 def test_resonance_is_passed(run):
     summary, _, _ = run
+    # w_n / z_p with the paper's data (MODEL.md section 2: w_n = 21662 rad/s, z_p = 30).
     assert summary["resonance_rpm"] == pytest.approx(6895, rel=1e-3)
     assert summary["start_rpm"] < summary["resonance_rpm"] < summary["end_rpm"]
+
+
+def test_resonant_response_with_contact_loss(run):
+    """The stiffness ripple (K_ma / K_mn = 1/3) excites the mesh mode; at w_h = w_n the
+    linear amplification 1 / (2 zeta_m) = 7 would take the force ripple to about
+    +/- 2.4 F_st. The teeth separate on the way (backlash), which limits the peak and,
+    being a softening spring, moves it below the linear resonance speed."""
+    summary, _, _ = run
+    assert summary["peak_dynamic_factor"] > 2.0
+    assert summary["samples_with_a_helix_out_of_drive_contact"] > 0
+    assert 0.8 * summary["resonance_rpm"] < summary["rpm_at_peak_dynamic_factor"] < summary["resonance_rpm"]
