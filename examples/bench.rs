@@ -1,7 +1,11 @@
 //! Speed of the integrator on the gear model: one JSON line per case.
 //!
-//! `cargo run --release --example bench [-- rtol]` (default rtol 1e-6). CPU time is the
-//! process's, around the integration only (not the model's construction).
+//! `cargo run --release --example bench [-- rtol [sim_seconds [case]]]` (default rtol
+//! 1e-6, 1 s simulated, every case; `case` runs only the cases whose name contains it). CPU time is the process's, around the integration only (not
+//! the model's construction). A short run (e.g. 0.05 s) suits `valgrind --tool=callgrind`,
+//! whose instruction counts are repeatable on a shared machine where CPU times are not.
+//! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
+//! build still computes the same trajectory.
 
 use double_helical_gear::model::{Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
@@ -32,8 +36,6 @@ const CASES: [Case; 3] = [
     },
 ];
 
-const SIM_SECONDS: f64 = 1.0;
-
 fn cpu_seconds() -> f64 {
     let mut ts = libc::timespec {
         tv_sec: 0,
@@ -52,7 +54,16 @@ fn main() {
             .unwrap_or_else(|_| panic!("rtol must be a number, got {a}")),
         None => 1e-6,
     };
-    for case in &CASES {
+    let sim_seconds: f64 = match std::env::args().nth(2) {
+        Some(a) => a
+            .parse()
+            .ok()
+            .filter(|s: &f64| *s > 0.0)
+            .unwrap_or_else(|| panic!("sim_seconds must be a number > 0, got {a}")),
+        None => 1.0,
+    };
+    let only = std::env::args().nth(3).unwrap_or_default();
+    for case in CASES.iter().filter(|c| c.name.contains(only.as_str())) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
             ..Params::default()
@@ -64,7 +75,7 @@ fn main() {
         };
         let mut sim = Simulation::new(params, options, Torques::default(), 0.0)
             .unwrap_or_else(|e| panic!("{}: {e}", case.name));
-        let calls = (SIM_SECONDS / case.call).round() as u64;
+        let calls = (sim_seconds / case.call).round() as u64;
         let start = cpu_seconds();
         for k in 1..=calls {
             sim.advance_to(k as f64 * case.call)
@@ -73,23 +84,25 @@ fn main() {
         let cpu = cpu_seconds() - start;
         let s = sim.stats();
         let mesh_period = 2.0 * PI / (teeth * case.rpm * PI / 30.0);
-        let periods = SIM_SECONDS / mesh_period;
+        let periods = sim_seconds / mesh_period;
         println!(
             "{{\"case\":\"{}\",\"rpm\":{},\"sim_seconds\":{},\"calls\":{},\"cpu_seconds\":{:.4},\
              \"cpu_per_sim_second\":{:.4},\"steps\":{},\"rejected\":{},\"events\":{},\
-             \"rhs_evals\":{},\"rhs_per_mesh_period\":{:.1},\"rtol\":{:e}}}",
+             \"rhs_evals\":{},\"rhs_per_mesh_period\":{:.1},\"rtol\":{:e},\
+             \"final_deflection_l\":{:e}}}",
             case.name,
             case.rpm,
-            SIM_SECONDS,
+            sim_seconds,
             calls,
             cpu,
-            cpu / SIM_SECONDS,
+            cpu / sim_seconds,
             s.steps,
             s.rejected,
             s.events,
             s.rhs_evals,
             s.rhs_evals as f64 / periods,
-            rtol
+            rtol,
+            sim.outputs().mesh[0].deflection
         );
     }
 }

@@ -19,7 +19,7 @@ time and against speed). Needs examples/requirements.txt; the FMU comes from
 `cargo build --release` (target/fmu/DoubleHelicalGear.fmu).
 
     python examples/drivetrain.py [--fmu PATH] [--out DIR] [--start-rpm 2000] [--duration 3]
-                                  [--step 1e-4] [--set NAME=VALUE ...]
+                                  [--step 2e-5] [--set NAME=VALUE ...]
 """
 
 import argparse
@@ -196,7 +196,7 @@ def envelope(values, window):
     return blocks.max(axis=1), blocks.min(axis=1), slice(window // 2, n, window)
 
 
-def plot(data, summary, out, window=20):
+def plot(data, summary, out, window=100):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -244,7 +244,9 @@ def main(argv=None):
     parser.add_argument("--out", default=str(REPO / "results" / "drivetrain"), help="output directory")
     parser.add_argument("--start-rpm", type=float, default=2000.0, help="initial pinion speed")
     parser.add_argument("--duration", type=float, default=3.0, help="simulated time (s)")
-    parser.add_argument("--step", type=float, default=1e-4, help="communication step (s)")
+    # 2e-5 s: at least 11 samples per mesh period up to 9000 rpm, so that the samples do
+    # not alias the mesh frequency into a false envelope.
+    parser.add_argument("--step", type=float, default=2e-5, help="communication step (s)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="set an FMU parameter, e.g. --set dampingInBacklash=false (repeatable)")
     args = parser.parse_args(argv)

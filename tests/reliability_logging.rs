@@ -45,7 +45,7 @@ fn captured(body: impl FnOnce()) -> (Vec<u8>, Vec<u8>) {
             libc::close(old);
         }
     }
-    let mut read = |f: &mut std::fs::File| {
+    let read = |f: &mut std::fs::File| {
         let mut bytes = Vec::new();
         f.rewind().unwrap();
         f.read_to_end(&mut bytes).unwrap();

@@ -27,5 +27,8 @@ def test_default_experiment_runs_with_finite_outputs(fmu_path, model_description
     for side in ["left", "right"]:
         kv = result[f"mesh.{side}.Kv"][second_half]
         assert np.mean(kv) == pytest.approx(1.0, abs=1e-2), side
-        # The paper's case vibrates: the time-varying stiffness makes the force ripple.
-        assert np.max(kv) - np.min(kv) > 0.05, side
+        # The stiffness ripple K_ma / K_mn = 1/3 excites the mesh below its resonance
+        # (w_h / w_n = 0.725, linear amplification 1 / (1 - 0.725^2) = 2.1): a force ripple
+        # of about 2 x 2.1 / 3 = 1.4 F_st peak to peak.
+        ripple = np.max(kv) - np.min(kv)
+        assert 1.0 < ripple < 2.0, side

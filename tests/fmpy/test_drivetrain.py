@@ -23,7 +23,7 @@ def drivetrain():
 @pytest.fixture(scope="module")
 def run(drivetrain, fmu_path, work_dir):
     out = work_dir / "drivetrain"
-    # A 1e-4 s communication step takes the solver some tens of steps; the guard turns a
+    # A communication step takes the solver some tens of steps; the guard turns a
     # solver that stops making progress into a refused step (a failure) instead of a hang.
     summary = drivetrain.main(
         ["--fmu", fmu_path, "--out", str(out), "--start-rpm", str(START_RPM), "--duration", str(DURATION),
@@ -41,8 +41,8 @@ def test_outputs_written(run):
         png = (out / name).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
         assert len(png) > 20_000, name
-    # One row per communication point, 1e-4 s apart.
-    assert len(data) == round(DURATION / 1e-4) + 1
+    # One row per communication point.
+    assert len(data) == round(DURATION / summary["communication_step_s"]) + 1
     assert data["time"][-1] == pytest.approx(DURATION, rel=1e-12)
 
 

@@ -102,17 +102,18 @@ def test_communication_step_does_not_change_the_solution(runs, load_step, variab
     Bound: the solver keeps each state's local error below rtol times its scale, b_n for
     the deflections and b_n w_n for their rates. A local deflection error rtol b_n moves
     the mesh force by at most rtol b_n (k_max + c w_n) ~ rtol b_n (K_mn + K_ma)(1 + 2 zeta_m),
-    about 0.09 N at rtol = 1e-6. Over a run the local errors add up only over the memory
-    of the mesh mode, 1 / (zeta_m w_n) = 0.66 ms, i.e. some tens of solver steps; we allow
-    100 of them. The bound is then 9 N, 0.25 % of the 3.55 kN static force, while a step-
-    dependent input or a restarted, inaccurate integration would show as a difference of
-    the order of the mesh-force ripple (kN).
+    0.09 N at rtol = 1e-6. The controller holds the embedded 4th-order estimate to that;
+    the propagated 5th-order solution is typically an order of magnitude more accurate,
+    so even summed over the tens of steps within the memory of the mesh mode
+    (1 / (zeta_m w_n) = 0.66 ms) the error stays within 10 local tolerances: 0.9 N, 2.5e-4
+    of the 3.55 kN static force. A step-dependent input or a restarted, inaccurate
+    integration would show as a difference of the order of the mesh-force ripple (kN).
     """
     rtol = load_step["solver_rtol"]
     b_n = start_value(variables, "b_n")
     k_max = start_value(variables, "K_mn") + start_value(variables, "K_ma")
     zeta_m = start_value(variables, "zeta_m")
-    bound = 100 * rtol * b_n * k_max * (1 + 2 * zeta_m)
+    bound = 10 * rtol * b_n * k_max * (1 + 2 * zeta_m)
 
     coarse, _ = runs[1e-3]
     for h in [1e-6, 1e-5, 1e-4]:

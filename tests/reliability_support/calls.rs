@@ -26,6 +26,10 @@ impl Runner<'_> {
         let f = self.fmu;
         match call {
             Call::Instantiate { .. } => return self.instantiate(call),
+            Call::Start(t) => {
+                self.call(&Call::EnterInitialization(*t))?;
+                return self.call(&Call::ExitInitialization(*t));
+            }
             Call::Platform => {
                 let platform = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetTypesPlatform.unwrap())()) };
                 let version = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetVersion.unwrap())()) };
@@ -95,13 +99,14 @@ impl Runner<'_> {
         }
         self.serial += 1;
         let name = format!("slot{slot} %s%n #{}", self.serial);
-        let mut name_c = CString::new(name.clone()).unwrap();
+        let mut name_c = name.clone().into_bytes();
+        name_c.push(0);
         let wrong_guid = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
         let other_scheme = CString::new("ftp:nowhere/x").unwrap();
         let functions = self.host.callbacks(callbacks != 6);
         let created = unsafe {
             (self.fmu.fmi2Instantiate.unwrap())(
-                if null_name { null() } else { name_c.as_ptr() },
+                if null_name { null() } else { name_c.as_ptr().cast() },
                 fmu_type,
                 match guid {
                     0..=5 => self.guid.as_ptr(),
@@ -119,7 +124,8 @@ impl Runner<'_> {
             )
         };
         // The FMU copies the name: the host's buffer may change right after.
-        unsafe { name_c.as_bytes_mut().fill(b'x') };
+        let end = name_c.len() - 1;
+        name_c[..end].fill(b'x');
         let log = self.host.take();
         let valid = !null_name && fmu_type == 1 && guid <= 5 && callbacks != 7;
         if created.is_null() == valid {
@@ -141,6 +147,7 @@ impl Runner<'_> {
             name,
             phase: Phase::Instantiated,
             categories: [true, logging_on, logging_on, logging_on],
+            logger: callbacks != 6,
             time: 0.0,
             bounded: false,
         });
@@ -179,6 +186,7 @@ pub fn target_of(call: &Call) -> Option<usize> {
         | StatusQuery { target, .. }
         | Unsupported { target, .. } => *target,
         EnterInitialization(t) | ExitInitialization(t) | Terminate(t) | Reset(t) | Free(t) => *t,
+        Start(t) => *t,
         Instantiate { .. } | Platform => None,
     }
 }

@@ -62,8 +62,10 @@ pub struct Instance {
     pub component: h::fmi2Component,
     pub name: String,
     pub phase: Phase,
-    /// Enabled log categories, in the order of `CATEGORIES`.
+    /// Enabled log categories, in the order of `CATEGORIES`, and whether there is a
+    /// logger to tell at all (the host may give a NULL one).
     pub categories: [bool; 4],
+    pub logger: bool,
     /// The FMU's time; NaN when the harness cannot know it (a state from altered bytes).
     pub time: f64,
     /// Whether every fmi2DoStep of this instance has a bounded number of solver steps.

@@ -85,7 +85,7 @@ pub enum Call {
     Instantiate {
         slot: usize,
         null_name: bool,
-        fmu_type: i32,
+        fmu_type: u32,
         guid: u8,
         resource: u8,
         callbacks: u8,
@@ -104,6 +104,8 @@ pub enum Call {
         stop: Option<f64>,
     },
     EnterInitialization(Target),
+    /// fmi2EnterInitializationMode then fmi2ExitInitializationMode, as most hosts do.
+    Start(Target),
     ExitInitialization(Target),
     Terminate(Target),
     Reset(Target),
@@ -160,7 +162,7 @@ pub enum Call {
     StatusQuery {
         target: Target,
         which: u8,
-        kind: i32,
+        kind: u32,
         null: bool,
     },
     Unsupported {
@@ -251,11 +253,11 @@ impl<'a> Bytes<'a> {
 
     /// The next call; `known_vrs` are the model description's value references.
     pub fn call(&mut self, known_vrs: &[u32]) -> Call {
-        match self.u8() % 24 {
+        match self.u8() % 32 {
             0 | 1 => Call::Instantiate {
                 slot: self.u8() as usize % SLOTS,
                 null_name: self.u8() % 16 == 15,
-                fmu_type: self.pick(&[1, 1, 1, 1, 0, 2, -1]),
+                fmu_type: self.pick(&[1, 1, 1, 1, 0, 2, u32::MAX]),
                 guid: self.u8() % 8,
                 resource: self.u8() % 4,
                 callbacks: self.u8() % 8,
@@ -273,8 +275,9 @@ impl<'a> Bytes<'a> {
                 start: if self.flag() { 0.0 } else { self.pick(&REALS) },
                 stop: self.flag().then(|| self.pick(&REALS)),
             },
-            5 | 6 => Call::EnterInitialization(self.target()),
-            7 | 8 => Call::ExitInitialization(self.target()),
+            5 => Call::EnterInitialization(self.target()),
+            6 => Call::ExitInitialization(self.target()),
+            7 | 8 | 24 | 25 => Call::Start(self.target()),
             9 => Call::Terminate(self.target()),
             10 => Call::Reset(self.target()),
             11 => Call::Get {
@@ -317,7 +320,7 @@ impl<'a> Bytes<'a> {
                 source: self.state_source(),
                 slot: self.u8() as usize % STATE_SLOTS,
             },
-            20 | 21 => Call::DoStep {
+            20 | 21 | 26..=30 => Call::DoStep {
                 target: self.target(),
                 time_offset: self.u8(),
                 h: self.pick(&STEP_SIZES),
@@ -331,15 +334,16 @@ impl<'a> Bytes<'a> {
                 1 => Call::StatusQuery {
                     target: self.target(),
                     which: self.u8() % 5,
-                    kind: self.pick(&[0, 1, 2, 3, 4, -1, 99]),
+                    kind: self.pick(&[0, 1, 2, 3, 4, u32::MAX, 99]),
                     null: self.u8() % 8 == 7,
                 },
                 _ => Call::Platform,
             },
-            _ => Call::Unsupported {
+            23 | 31 => Call::Unsupported {
                 target: self.target(),
                 which: self.u8() % 13,
             },
+            _ => unreachable!("every residue is taken"),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The calls on an existing instance: made, checked, and followed in the books.
 
-use super::calls::{state_bytes, value_type_arrays};
+use super::calls::value_type_arrays;
 use super::model::*;
 use super::ops::{Call, Type, Values};
 use super::sequence::{Expect, Runner, Violation, STEP_BUDGET};
@@ -38,8 +38,10 @@ impl Runner<'_> {
                     3 => vec![unknown.as_ptr()],
                     _ => vec![c"logAll".as_ptr(), null()],
                 };
-                let pointer = if choice % 5 == 0 && choice & 0x80 != 0 { null() } else { names.as_ptr() };
-                let n = if choice % 5 == 0 && choice & 0x40 != 0 { 3 } else { names.len() };
+                // No names: an empty array, NULL with a count of 0, or NULL with a count.
+                let none = choice % 5 == 0;
+                let pointer = if none && choice & 0xC0 != 0 { null() } else { names.as_ptr() };
+                let n = if none && choice & 0x40 != 0 { 3 } else { names.len() };
                 let status = unsafe { (f.fmi2SetDebugLogging.unwrap())(c, *on as i32, n, pointer) };
                 let mut after = categories.unwrap_or([false; 4]);
                 let valid = !(pointer.is_null() && n > 0) && choice % 5 <= 2;
@@ -131,7 +133,9 @@ impl Runner<'_> {
                 {
                     return Err(format!("fmi2GetReal answered OK with {reals:?}"));
                 }
-                ("fmi2Get", status, false)
+                // Reading in initialization mode builds the simulation from the setup (a
+                // cache, serialized with the state), even when a later reference is refused.
+                ("fmi2Get", status, phase == Some(Phase::InitializationMode))
             }
             Call::Set { of, values, .. } => {
                 let (vrs, n, given) = super::calls::arrays(values);
@@ -178,7 +182,10 @@ impl Runner<'_> {
             231..=245 => f64::NAN,
             _ => now - 1e-6,
         };
-        let good = h > 0.0 && h.is_finite() && offset <= 200 && now.is_finite();
+        // docs/fmi.md: the communication point must match the FMU's time to 1e-9 of the
+        // larger of |time| and h; the step then ends at t + h.
+        let matches = (t - now).abs() <= 1e-9 * now.abs().max(h);
+        let good = h > 0.0 && h.is_finite() && matches && now.is_finite();
         let status = unsafe { (self.fmu.fmi2DoStep.unwrap())(c, t, h, 1) };
         let statuses: &'static [h::fmi2Status] = match (good, now.is_finite()) {
             (true, _) => &[OK, DISCARD],

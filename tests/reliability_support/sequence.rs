@@ -78,8 +78,12 @@ impl<'a> Runner<'a> {
 
     /// Runs `calls`, then frees everything; the first broken property ends the run.
     pub fn run(&mut self, calls: &[Call]) -> Result<(), Violation> {
+        let trace = std::env::var_os("DHG_TRACE_CALLS").is_some();
         let result = calls.iter().enumerate().try_for_each(|(i, call)| {
             self.tally.calls += 1;
+            if trace {
+                eprintln!("call {i}: {call:?}");
+            }
             self.call(call)
                 .map_err(|e| format!("call {i} of {}: {call:?}: {e}", calls.len()))
         });
@@ -152,16 +156,20 @@ impl<'a> Runner<'a> {
             log.iter()
                 .any(|l: &Logged| l.status == s && l.category == category)
         };
-        if status == ERROR && instance.categories[0] && !logged(ERROR, CATEGORIES[0]) {
+        let told = |k: usize| instance.logger && instance.categories[k];
+        if !instance.logger && !log.is_empty() {
+            return Err(format!("logged without a logger: {log:?}"));
+        }
+        if status == ERROR && told(0) && !logged(ERROR, CATEGORIES[0]) {
             return Err(format!("{function}: fmi2Error without a logged error: {log:?}"));
         }
         if status == ERROR && !in_phase {
-            let refusal = format!("{function}: not allowed in state");
-            if instance.categories[0] && !log.iter().any(|l| l.message.starts_with(&refusal)) {
+            let named = |m: &str| m.starts_with(function) && m.contains(": not allowed in state ");
+            if told(0) && !log.iter().any(|l| named(&l.message)) {
                 return Err(format!("{function}: refusal not named: {log:?}"));
             }
         }
-        if status == DISCARD && instance.categories[1] && !logged(DISCARD, CATEGORIES[1]) {
+        if status == DISCARD && told(1) && !logged(DISCARD, CATEGORIES[1]) {
             return Err(format!("{function}: fmi2Discard without a warning: {log:?}"));
         }
         Ok(in_phase && status != ERROR)

@@ -133,10 +133,11 @@ impl Runner<'_> {
                 ("fmi2SetRealInputDerivatives", status, false)
             }
             Call::StatusQuery { which, kind, null, .. } => {
-                let (mut real, mut int, mut text) = (f64::NAN, 0i32, null());
+                let (mut real, mut int, mut text) = (f64::NAN, 0i32, std::ptr::null());
+                let mut do_step_status: h::fmi2Status = 0;
                 let status = unsafe {
                     match which {
-                        0 => (f.fmi2GetStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut int }),
+                        0 => (f.fmi2GetStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut do_step_status }),
                         1 => (f.fmi2GetRealStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut real }),
                         2 => (f.fmi2GetIntegerStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut int }),
                         3 => (f.fmi2GetBooleanStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut int }),
@@ -146,7 +147,8 @@ impl Runner<'_> {
                 let answered = !*null
                     && ((*which == 1 && *kind == h::fmi2StatusKind_fmi2LastSuccessfulTime)
                         || (*which == 3 && *kind == h::fmi2StatusKind_fmi2Terminated));
-                let taken = self.check(target, "fmi2GetXxxStatus", expect(QUERYABLE, only(answered)), status, None)?;
+                let function = ["fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus"][usize::from((*which).min(4))];
+                let taken = self.check(target, function, expect(QUERYABLE, only(answered)), status, None)?;
                 if taken && *which == 1 && !real.is_finite() {
                     return Err(format!("fmi2LastSuccessfulTime {real}"));
                 }
@@ -174,8 +176,14 @@ impl Runner<'_> {
             }
             return Ok(());
         }
-        let phase = self.probe_phase(target)?;
         let c = self.component(target);
+        if !self.instance(target).logger {
+            // Without a logger nothing names the state it is in: the host lets it go.
+            unsafe { (self.fmu.fmi2FreeInstance.unwrap())(c) };
+            self.instances[target.expect("a slot")] = None;
+            return Ok(());
+        }
+        let phase = self.probe_phase(target)?;
         self.instance(target).phase = phase;
         self.instance(target).time = f64::NAN;
         if phase == Phase::Instantiated {
