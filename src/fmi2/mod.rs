@@ -7,6 +7,12 @@
 //! (answered with fmi2Error), is exported; its signature is checked below against the
 //! `fmi2XxxTYPE` of the standard's header (through `fmi-sys`).
 
+// Every export's safety contract is the FMI 2.0 standard's (valid component and arrays
+// of the stated lengths), and each one checks what it can (NULL, counts, states).
+#![allow(clippy::missing_safety_doc)]
+// `!(h > 0.0)` is meant: it rejects NaN along with the non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod access;
 mod cosim;
 mod fmu_state;
