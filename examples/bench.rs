@@ -1,8 +1,9 @@
 //! Speed of the integrator on the gear model: one JSON line per case.
 //!
 //! `cargo run --release --example bench [-- rtol [sim_seconds [case]]]` (default rtol
-//! 1e-6, 1 s simulated, every case; `case` runs only the cases whose name contains it). CPU time is the process's, around the integration only (not
-//! the model's construction). A short run (e.g. 0.05 s) suits `valgrind --tool=callgrind`,
+//! 1e-6, 1 s simulated, every case; `case` runs only the case of that name).
+//! CPU time is the process's, around the integration only (not the model's
+//! construction). A short run (e.g. 0.05 s) suits `valgrind --tool=callgrind`,
 //! whose instruction counts are repeatable on a shared machine where CPU times are not.
 //! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
 //! build still computes the same trajectory.
@@ -63,7 +64,7 @@ fn main() {
         None => 1.0,
     };
     let only = std::env::args().nth(3).unwrap_or_default();
-    for case in CASES.iter().filter(|c| c.name.contains(only.as_str())) {
+    for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
             ..Params::default()

@@ -4,7 +4,8 @@
 //! helix against its equilibrium b_n + F_st / K_mn, the means of the rotation-free states
 //! (the eight translations, the twist between the halves of each wheel, all in units of
 //! b_n), and the pinion speed; then the drift of those means from the first window to the
-//! last. Run: `cargo run --release --example long_run`.
+//! last. Run: `cargo run --release --example long_run [name=value ...]`, where each
+//! argument sets a Real parameter in initialization mode (e.g. `K_ma=0`).
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -16,7 +17,9 @@ const SIMULATED: f64 = 60.0;
 const WINDOW: f64 = 10.0;
 const STEP: f64 = 5e-5;
 /// p[1], p[2], p[4], p[5], p[7], p[8], p[10], p[11]: y and z of the four halves over b_n.
-const TRANSLATIONS: [&str; 8] = ["p[1]", "p[2]", "p[4]", "p[5]", "p[7]", "p[8]", "p[10]", "p[11]"];
+const TRANSLATIONS: [&str; 8] = [
+    "p[1]", "p[2]", "p[4]", "p[5]", "p[7]", "p[8]", "p[10]", "p[11]",
+];
 /// Rotations over b_n (base radius times angle): the twist of a wheel is left minus right.
 const ROTATIONS: [&str; 4] = ["p[3]", "p[6]", "p[9]", "p[12]"];
 const OTHERS: [&str; 3] = ["mesh.left.delta", "mesh.right.delta", "pinion.w"];
@@ -43,19 +46,42 @@ impl Window {
     fn means(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>, f64) {
         let n = self.samples;
         let m = |s: &[f64]| s.iter().map(|x| x / n).collect::<Vec<f64>>();
-        (m(&self.delta), m(&self.translations), m(&self.twists), self.pinion_speed / n)
+        (
+            m(&self.delta),
+            m(&self.translations),
+            m(&self.twists),
+            self.pinion_speed / n,
+        )
     }
 }
 
 fn main() {
     let import: Fmi2Import = fmi::import::from_path(env!("DHG_FMU_PATH")).expect("import the FMU");
-    let mut fmu = import.instantiate_cs("long_run", false, false).expect("instantiate");
+    let mut fmu = import
+        .instantiate_cs("long_run", false, false)
+        .expect("instantiate");
     FmiInstance::enter_initialization_mode(&mut fmu, None, 0.0, None).expect("enter");
+    let mut overrides = serde_json::Map::new();
+    for argument in std::env::args().skip(1) {
+        let (name, value) = argument.split_once('=').expect("arguments are name=value");
+        let value: f64 = value.parse().expect("a number");
+        fmu.set_real(&[vr(&import, name)], &[value])
+            .expect("set_real");
+        overrides.insert(name.to_owned(), json!(value));
+    }
     FmiInstance::exit_initialization_mode(&mut fmu).expect("exit");
 
-    let names: Vec<&str> = TRANSLATIONS.iter().chain(&ROTATIONS).chain(&OTHERS).copied().collect();
+    let names: Vec<&str> = TRANSLATIONS
+        .iter()
+        .chain(&ROTATIONS)
+        .chain(&OTHERS)
+        .copied()
+        .collect();
     let vrs: Vec<u32> = names.iter().map(|n| vr(&import, n)).collect();
-    let fixed: Vec<u32> = ["b_n", "K_mn", "F_st", "w_h"].iter().map(|n| vr(&import, n)).collect();
+    let fixed: Vec<u32> = ["b_n", "K_mn", "F_st", "w_h"]
+        .iter()
+        .map(|n| vr(&import, n))
+        .collect();
     let mut constants = [0.0; 4];
     fmu.get_real(&fixed, &mut constants).expect("parameters");
     let [b_n, k_mn, f_st, w_h] = constants;
@@ -102,13 +128,19 @@ fn main() {
         })
         .collect();
     let (first, last) = (&means[0], &means[means.len() - 1]);
-    let drift = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+    let drift = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (y - x).abs())
+            .fold(0.0, f64::max)
+    };
     let worst_offset = means
         .iter()
         .flat_map(|m| m.0.iter().map(|d| (d - equilibrium).abs()))
         .fold(0.0, f64::max);
     let summary = json!({
         "benchmark": "long_run",
+        "parameters_set": overrides,
         "simulated_s": SIMULATED,
         "mesh_periods": w_h / std::f64::consts::TAU * SIMULATED,
         "communication_step_s": STEP,

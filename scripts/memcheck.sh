@@ -31,15 +31,21 @@ print(root.get("guid"), " ".join(vrs))
 PY
 )
 
+status=0
 valgrind --tool=memcheck --leak-check=full --show-leak-kinds=definite,indirect \
     --errors-for-leak-kinds=definite --error-exitcode=3 --log-file="$work/valgrind.log" \
     "$work/driver" "$work/fmu/binaries/linux64/DoubleHelicalGear.so" "$guid" "$LOOPS" "$STEPS" $outputs \
-    || { status=$?; cat "$work/valgrind.log" >&2; echo "memcheck failed ($status)" >&2; exit 1; }
+    || status=$?
 
-definitely=$(grep -oP 'definitely lost: \K[0-9,]+(?= bytes)' "$work/valgrind.log" | tr -d , || echo 0)
+definitely=$(grep -oP 'definitely lost: \K[0-9,]+(?= bytes)' "$work/valgrind.log" | tr -d , || true)
 invalid=$(grep -cE 'Invalid (read|write)' "$work/valgrind.log" || true)
 errors=$(grep -oP 'ERROR SUMMARY: \K[0-9]+' "$work/valgrind.log")
 in_use=$(grep -oP 'in use at exit: \K[0-9,]+ bytes in [0-9,]+ blocks' "$work/valgrind.log")
-printf '{"loops": %s, "steps_per_loop": %s, "definitely_lost_bytes": %s, "invalid_reads_writes": %s, "valgrind_errors": %s, "in_use_at_exit": "%s"}\n' \
-    "$LOOPS" "$STEPS" "${definitely:-0}" "$invalid" "$errors" "$in_use"
-[ "${definitely:-0}" = 0 ] && [ "$invalid" = 0 ] && [ "$errors" = 0 ]
+printf '{"loops": %s, "steps_per_loop": %s, "definitely_lost_bytes": %s, "invalid_reads_writes": %s, "valgrind_errors": %s, "in_use_at_exit": "%s", "valgrind_log": "%s"}\n' \
+    "$LOOPS" "$STEPS" "${definitely:-0}" "$invalid" "$errors" "$in_use" "$work/valgrind.log"
+if [ "$status" != 0 ] || [ "${definitely:-0}" != 0 ] || [ "$invalid" != 0 ]; then
+    grep -A12 'definitely lost in\|Invalid \(read\|write\)' "$work/valgrind.log" >&2 || true
+    echo "memcheck: FAILED (driver/valgrind exit $status)" >&2
+    exit 1
+fi
+echo "memcheck: passed" >&2

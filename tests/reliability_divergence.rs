@@ -33,7 +33,10 @@ fn initialized(raw: &Raw, name: &str, reals: &[(&str, f64)], max_steps: i32) -> 
         for (var, value) in reals {
             assert_eq!(b.fmi2SetReal(c, &raw.vr(var), 1, value), OK, "{var}");
         }
-        assert_eq!(b.fmi2SetInteger(c, &raw.vr("solver.maxSteps"), 1, &max_steps), OK);
+        assert_eq!(
+            b.fmi2SetInteger(c, &raw.vr("solver.maxSteps"), 1, &max_steps),
+            OK
+        );
         assert_eq!(b.fmi2ExitInitializationMode(c), OK);
     }
     c
@@ -42,7 +45,10 @@ fn initialized(raw: &Raw, name: &str, reals: &[(&str, f64)], max_steps: i32) -> 
 fn coordinates(raw: &Raw, c: raw::fmi2Component) -> Vec<f64> {
     let vrs: Vec<u32> = COORDINATES.iter().map(|n| raw.vr(n)).collect();
     let mut values = vec![f64::NAN; vrs.len()];
-    let status = unsafe { raw.binding.fmi2GetReal(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+    let status = unsafe {
+        raw.binding
+            .fmi2GetReal(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+    };
     assert_eq!(status, OK);
     values
 }
@@ -51,8 +57,14 @@ fn last_successful_time(raw: &Raw, c: raw::fmi2Component) -> (f64, i32) {
     let (mut last, mut terminated) = (f64::NAN, 0);
     let b = &raw.binding;
     unsafe {
-        assert_eq!(b.fmi2GetRealStatus(c, raw::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last), OK);
-        assert_eq!(b.fmi2GetBooleanStatus(c, raw::fmi2StatusKind_fmi2Terminated, &mut terminated), OK);
+        assert_eq!(
+            b.fmi2GetRealStatus(c, raw::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last),
+            OK
+        );
+        assert_eq!(
+            b.fmi2GetBooleanStatus(c, raw::fmi2StatusKind_fmi2Terminated, &mut terminated),
+            OK
+        );
     }
     (last, terminated)
 }
@@ -81,7 +93,10 @@ fn a_tolerance_below_round_off_discards_the_first_step_where_it_started() {
     unsafe {
         assert_eq!(b.fmi2DoStep(c, 0.0, 1e-3, 1), DISCARD);
         let message = discard_warning(&raw, "unmeetable");
-        assert!(message.starts_with("fmi2DoStep: step from 0 s to 0.001 s discarded at 0 s"), "{message}");
+        assert!(
+            message.starts_with("fmi2DoStep: step from 0 s to 0.001 s discarded at 0 s"),
+            "{message}"
+        );
         assert_eq!(last_successful_time(&raw, c), (0.0, 1));
         // Nothing was accepted: the state is the initial one, bit for bit.
         assert_eq!(coordinates(&raw, c), before);
@@ -108,7 +123,10 @@ fn a_tiny_maximum_step_with_a_step_budget_stops_midway_at_the_last_accepted_step
         assert!(message.contains("discarded at"), "{message}");
         let (last, terminated) = last_successful_time(&raw, c);
         assert_eq!(terminated, 1);
-        assert!((last - f64::from(BUDGET) * H_MAX).abs() < 1e-12, "last successful time {last}");
+        assert!(
+            (last - f64::from(BUDGET) * H_MAX).abs() < 1e-12,
+            "last successful time {last}"
+        );
         let stopped = coordinates(&raw, c);
 
         // The kept state is the trajectory's at that time: a twin with no budget reaches it.
@@ -116,10 +134,18 @@ fn a_tiny_maximum_step_with_a_step_budget_stops_midway_at_the_last_accepted_step
         assert_eq!(b.fmi2DoStep(twin, 0.0, last, 1), OK);
         let reached = coordinates(&raw, twin);
         for (k, (x, y)) in stopped.iter().zip(&reached).enumerate() {
-            assert!((x - y).abs() <= 1e-9 * x.abs().max(1e-9), "{}: {x} vs {y}", COORDINATES[k]);
+            assert!(
+                (x - y).abs() <= 1e-9 * x.abs().max(1e-9),
+                "{}: {x} vs {y}",
+                COORDINATES[k]
+            );
         }
         let start = initialized(&raw, "start", &[], 0);
-        assert_ne!(stopped, coordinates(&raw, start), "the budget's steps moved the state");
+        assert_ne!(
+            stopped,
+            coordinates(&raw, start),
+            "the budget's steps moved the state"
+        );
         b.fmi2FreeInstance(start);
 
         // A state saved before the step recovers the instance, and a step within the

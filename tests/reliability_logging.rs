@@ -80,7 +80,12 @@ fn nothing_reaches_stdout_or_stderr_and_every_error_reaches_the_logger() {
     let binding = import.binding("DoubleHelicalGear").expect("binding");
     let exports = Exports::of_library(&binding);
     let md = import.model_description();
-    let known_vrs: Vec<u32> = md.model_variables.variables.iter().map(|v| v.value_reference).collect();
+    let known_vrs: Vec<u32> = md
+        .model_variables
+        .variables
+        .iter()
+        .map(|v| v.value_reference)
+        .collect();
     let real_outputs: Vec<u32> = fmu_support::output_names(&import)
         .iter()
         .map(|n| fmu_support::vr(&import, n))
@@ -92,7 +97,13 @@ fn nothing_reaches_stdout_or_stderr_and_every_error_reaches_the_logger() {
     let (out, err) = captured(|| {
         for seed in 0..SEQUENCES {
             let calls = ops::decode(&sequence_bytes(seed), &known_vrs);
-            let mut runner = Runner::new(&exports, guid.clone(), known_vrs.clone(), real_outputs.clone(), max_steps_vr);
+            let mut runner = Runner::new(
+                &exports,
+                guid.clone(),
+                known_vrs.clone(),
+                real_outputs.clone(),
+                max_steps_vr,
+            );
             results.push(runner.run(&calls).map_err(|e| format!("seed {seed}: {e}")));
             errors_logged += runner.tally.error;
         }

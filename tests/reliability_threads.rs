@@ -70,7 +70,9 @@ fn eight_threads_and_a_churning_one_give_the_sequential_results() {
     let churned = AtomicU64::new(0);
     let parallel: Vec<Vec<Vec<u64>>> = std::thread::scope(|s| {
         let churner = s.spawn(|| churn(&stop, &churned));
-        let runs: Vec<_> = (0..CASES.len()).map(|c| s.spawn(move || trajectory(c))).collect();
+        let runs: Vec<_> = (0..CASES.len())
+            .map(|c| s.spawn(move || trajectory(c)))
+            .collect();
         let results = runs.into_iter().map(|r| r.join().unwrap()).collect();
         stop.store(true, Ordering::Relaxed);
         churner.join().unwrap();
@@ -87,5 +89,8 @@ fn eight_threads_and_a_churning_one_give_the_sequential_results() {
             assert_ne!(sequential[i], sequential[j], "cases {i} and {j}");
         }
     }
-    assert!(churned.load(Ordering::Relaxed) > 0, "the churning thread ran");
+    assert!(
+        churned.load(Ordering::Relaxed) > 0,
+        "the churning thread ran"
+    );
 }

@@ -6,7 +6,7 @@
 //! options and the contact state, and at most one `sin` (or one `sin_cos` when the
 //! transmission error is active) and one `sqrt` (only when the stiffness varies) per helix.
 
-use super::mesh::{self as trig, contact_state, dead_zone, HAND};
+use super::mesh::{self as trig, contact_state, dead_zone, lanes, HAND};
 use super::{
     BearingReactions, Geometry, HelixOutputs, MeshPhase, Outputs, ParamError, Params, Torques,
     N_DOF, N_STATES,
@@ -368,45 +368,119 @@ impl GearModel {
             let sc = trig::sin_cos(c.w_h * t);
             let (k0, e0, de0) = self.excitation_sc(0, sc, c.w_h);
             let (k1, e1, de1) = self.excitation_sc(1, sc, c.w_h);
-            [
-                self.mesh_with(0, y, k0, e0, de0).force,
-                self.mesh_with(1, y, k1, e1, de1).force,
-            ]
+            return self.forces_with(y, [k0, k1], [e0, e1], [de0, de1]);
+        }
+        // The helices side by side, as `excitation` computes each.
+        let (phi0, dphi0) = self.phase(0, t, y);
+        let (phi1, dphi1) = self.phase(1, t, y);
+        let (phi, dphi) = ([phi0, phi1], [dphi0, dphi1]);
+        let h = &c.helix;
+        if c.te {
+            let (s, co) = trig::sin_cos2(phi);
+            let (k0, e0, de0) = self.excitation_sc(0, (s[0], co[0]), dphi[0]);
+            let (k1, e1, de1) = self.excitation_sc(1, (s[1], co[1]), dphi[1]);
+            self.forces_with(y, [k0, k1], [e0, e1], [de0, de1])
+        } else if c.varying_k {
+            let s = trig::sin_cos2(lanes(|j| phi[j] + h[j].phi_k)).0;
+            let k = lanes(|j| c.k_mn + c.k_ma * s[j]);
+            self.forces_with(y, k, [h[0].e_m, h[1].e_m], [0.0; 2])
         } else {
-            [self.mesh(0, t, y).force, self.mesh(1, t, y).force]
+            self.forces_with(y, [c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
     }
 
+    /// The normal forces of both helices given their stiffness and transmission error:
+    /// `mesh_with(..).force` lane by lane (bit-identical), written as two-lane
+    /// statements that the compiler packs into SSE2 pairs.
+    #[inline(always)]
+    fn forces_with(&self, y: &[f64; N_STATES], k: [f64; 2], e: [f64; 2], de: [f64; 2]) -> [f64; 2] {
+        let c = &self.coeffs;
+        let h = &c.helix;
+        let v = N_DOF;
+        let damping = if c.varying_k {
+            lanes(|j| (c.cm * k[j]).sqrt())
+        } else {
+            [c.c0; 2]
+        };
+        let (p, g) = (PINION, GEAR);
+        let u = lanes(|j| y[p[j]] + c.rb * y[p[j] + 2] - y[g[j]] - c.rb_g * y[g[j] + 2]);
+        let du = lanes(|j| {
+            y[v + p[j]] + c.rb * y[v + p[j] + 2] - y[v + g[j]] - c.rb_g * y[v + g[j] + 2]
+        });
+        let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + 1] - y[g[j] + 1]) - e[j]);
+        let rate =
+            lanes(|j| c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + 1] - y[v + g[j] + 1]) - de[j]);
+        let f = lanes(|j| dead_zone(delta[j], c.b_n));
+        lanes(|j| {
+            if c.damping_in_backlash || f[j] != 0.0 {
+                k[j] * f[j] + damping[j] * rate[j]
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// The right-hand side of the 24-state system at time `t` under `torques`.
-    #[inline]
+    #[inline(always)]
     pub fn rhs(&self, t: f64, y: &[f64; N_STATES], torques: Torques, dy: &mut [f64; N_STATES]) {
         let c = &self.coeffs;
-        let forces = self.forces(t, y);
+        let f = self.forces(t, y);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let tp = c.tp * torques.motor;
         let tg = c.tg * torques.load;
-        for i in 0..2 {
-            let j = 1 - i;
-            let f = forces[i];
-            let h = &c.helix[i];
-            let (p, pj) = (PINION[i], PINION[j]);
-            let (g, gj) = (GEAR[i], GEAR[j]);
-            dy[v + p] = c.a_py * f + c.g - (c.kpy * y[p] + c.cpy * y[v + p]);
-            dy[v + p + 1] = h.a_pz * f
-                - (c.kplr * (y[p + 1] - y[pj + 1])
-                    + c.cplr * (y[v + p + 1] - y[v + pj + 1])
-                    + c.kpz * y[p + 1]
-                    + c.cpz * y[v + p + 1]);
-            dy[v + p + 2] = c.a_pth * f + tp - c.kpt * (y[p + 2] - y[pj + 2]);
-            dy[v + g] = c.a_gy * f + c.g - (c.kgy * y[g] + c.cgy * y[v + g]);
-            dy[v + g + 1] = h.a_gz * f
-                - (c.kglr * (y[g + 1] - y[gj + 1])
-                    + c.cglr * (y[v + g + 1] - y[v + gj + 1])
-                    + c.kgz * y[g + 1]
-                    + c.cgz * y[v + g + 1]);
-            dy[v + g + 2] = c.a_gth * f + tg - c.kgt * (y[g + 2] - y[gj + 2]);
-        }
+        let h = &c.helix;
+        let (p, g) = (PINION, GEAR);
+        // Lane j is helix j, its partner half 1 - j; two-lane statements the compiler packs
+        // into SSE2 pairs (each lane the same operations as one helix written alone).
+        let mut store = |base: [usize; 2], offset: usize, a: [f64; 2]| {
+            dy[v + base[0] + offset] = a[0];
+            dy[v + base[1] + offset] = a[1];
+        };
+        store(
+            p,
+            0,
+            lanes(|j| c.a_py * f[j] + c.g - (c.kpy * y[p[j]] + c.cpy * y[v + p[j]])),
+        );
+        store(
+            p,
+            1,
+            lanes(|j| {
+                let (z, zj) = (p[j] + 1, p[1 - j] + 1);
+                h[j].a_pz * f[j]
+                    - (c.kplr * (y[z] - y[zj])
+                        + c.cplr * (y[v + z] - y[v + zj])
+                        + c.kpz * y[z]
+                        + c.cpz * y[v + z])
+            }),
+        );
+        store(
+            p,
+            2,
+            lanes(|j| c.a_pth * f[j] + tp - c.kpt * (y[p[j] + 2] - y[p[1 - j] + 2])),
+        );
+        store(
+            g,
+            0,
+            lanes(|j| c.a_gy * f[j] + c.g - (c.kgy * y[g[j]] + c.cgy * y[v + g[j]])),
+        );
+        store(
+            g,
+            1,
+            lanes(|j| {
+                let (z, zj) = (g[j] + 1, g[1 - j] + 1);
+                h[j].a_gz * f[j]
+                    - (c.kglr * (y[z] - y[zj])
+                        + c.cglr * (y[v + z] - y[v + zj])
+                        + c.kgz * y[z]
+                        + c.cgz * y[v + z])
+            }),
+        );
+        store(
+            g,
+            2,
+            lanes(|j| c.a_gth * f[j] + tg - c.kgt * (y[g[j] + 2] - y[g[1 - j] + 2])),
+        );
         if c.torsional_only {
             for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
                 dy[b] = 0.0;
@@ -510,8 +584,11 @@ pub struct GearSystem<'a> {
 
 impl OdeSystem<N_STATES> for GearSystem<'_> {
     const N_EVENTS: usize = 4;
+    /// The deflections depend on the coordinates only.
+    const EVENT_STATES: usize = N_DOF;
 
-    #[inline]
+    /// Inlined into the integrator's stages, so that its AVX variant covers it too.
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
         self.model.rhs(t, y, self.inputs.at(t), dydt)
     }

@@ -139,6 +139,50 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     (sk + (sk * cp + ck * sr), ck + (ck * cp - sk * sr))
 }
 
+/// `sin_cos` of two arguments (the two helices) at once, lane by lane the same
+/// operations, so bit-identical to two calls: written as isomorphic two-lane statements
+/// the compiler packs them into SSE2 pairs (half the instructions of two calls).
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN takes the library path
+pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    const INV_STEP: f64 = 10.185916357881302; // 32 / pi
+    const STEP_1: f64 = 0.09817477129399776;
+    const STEP_2: f64 = -8.69316729712466e-10;
+    const STEP_3: f64 = 3.827021247335479e-18;
+    const SHIFT: f64 = 6755399441055744.0;
+    if !(x[0].abs() < FAST_TRIG_LIMIT && x[1].abs() < FAST_TRIG_LIMIT) {
+        let (a, b) = (sin_cos(x[0]), sin_cos(x[1]));
+        return ([a.0, b.0], [a.1, b.1]);
+    }
+    let shifted = lanes(|j| x[j] * INV_STEP + SHIFT);
+    let k = lanes(|j| shifted[j] - SHIFT);
+    let r = lanes(|j| ((x[j] - k[j] * STEP_1) - k[j] * STEP_2) - k[j] * STEP_3);
+    let z = lanes(|j| r[j] * r[j]);
+    let z2 = lanes(|j| z[j] * z[j]);
+    let sp = lanes(|j| {
+        (1.0 - z[j] * (1.0 / 6.0))
+            + z2[j] * ((1.0 / 120.0 - z[j] * (1.0 / 5040.0)) + z2[j] * (1.0 / 362880.0))
+    });
+    let sr = lanes(|j| r[j] * sp[j]);
+    let cp = lanes(|j| {
+        (z2[j] * (1.0 / 24.0 - z[j] * (1.0 / 720.0)) + z2[j] * z2[j] * (1.0 / 40320.0)) - z[j] * 0.5
+    });
+    let entry = |j: usize| TABLE[(shifted[j].to_bits() & 63) as usize];
+    let (t0, t1) = (entry(0), entry(1));
+    let sk = [t0.0, t1.0];
+    let ck = [t0.1, t1.1];
+    (
+        lanes(|j| sk[j] + (sk[j] * cp[j] + ck[j] * sr[j])),
+        lanes(|j| ck[j] + (ck[j] * cp[j] - sk[j] * sr[j])),
+    )
+}
+
+/// The two lanes (helices) of `f`.
+#[inline(always)]
+pub fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
+    [f(0), f(1)]
+}
+
 /// sin(x), as `sin_cos(x).0` (the cosine's polynomial is dropped by the optimiser).
 #[inline(always)]
 pub fn sin(x: f64) -> f64 {
@@ -197,6 +241,14 @@ mod tests {
             check(x);
         }
         assert!(sin_cos(f64::NAN).0.is_nan());
+        for x in [0.3, -2.0, 1.6e6, 1.31e7, f64::NAN] {
+            let (s2, c2) = sin_cos2([x, 0.7 - x]);
+            for (j, xj) in [x, 0.7 - x].into_iter().enumerate() {
+                let (s1, c1) = sin_cos(xj);
+                assert!(s2[j].to_bits() == s1.to_bits() || s1.is_nan(), "{xj}");
+                assert!(c2[j].to_bits() == c1.to_bits() || c1.is_nan(), "{xj}");
+            }
+        }
         assert!(worst < 4.5e-16);
     }
 }

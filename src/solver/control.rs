@@ -43,6 +43,11 @@ impl Controller {
     /// Next step after an accepted step of size `h` with scaled error `err` (<= 1);
     /// `err_prev` is the error of the previous accepted step, updated here.
     /// After a rejection the step may not grow.
+    ///
+    /// Two `powf` rather than one `exp` of the logarithms: the latter is 3% fewer
+    /// instructions on the paper's case but rounds differently, and that changed the
+    /// step sequence enough to move `solver_events`' count of rhs evaluations across
+    /// its bound (docs/decisions.md, "ODE integrator", Performance).
     pub fn accepted(&self, h: f64, err: f64, err_prev: &mut f64, after_reject: bool) -> f64 {
         let err = err.max(ERR_FLOOR);
         let gain = self.safety * err.powf(-self.alpha()) * err_prev.powf(self.beta);

@@ -15,28 +15,79 @@ pub struct StepData<'a, const N: usize> {
 }
 
 impl<const N: usize> StepData<'_, N> {
+    /// Coefficients of component i: y(theta) = y0 + theta (c0 + (1 - theta) (c1 +
+    /// theta (c2 + (1 - theta) c3))).
+    #[inline(always)]
+    fn coeffs(&self, i: usize) -> [f64; 4] {
+        let h = self.h;
+        let [k3, k4, k5, k6] = self.stages;
+        let dy = self.y1[i] - self.y0[i];
+        let slope_start = h * self.f0[i] - dy;
+        let slope_end = dy - h * self.f1[i] - slope_start;
+        let quartic = h
+            * (D1 * self.f0[i]
+                + D3 * k3[i]
+                + D4 * k4[i]
+                + D5 * k5[i]
+                + D6 * k6[i]
+                + D7 * self.f1[i]);
+        [dy, slope_start, slope_end, quartic]
+    }
+
     /// The state at `t` (meant for t within the step; the polynomial extrapolates
     /// otherwise). At theta = 0 and 1 it returns y0 and y1 up to round-off.
     pub fn eval(&self, t: f64) -> [f64; N] {
         let theta = (t - self.t0) / self.h;
-        let theta1 = 1.0 - theta;
-        let h = self.h;
-        let [k3, k4, k5, k6] = self.stages;
         let mut y = [0.0; N];
-        for i in 0..N {
-            let dy = self.y1[i] - self.y0[i];
-            let slope_start = h * self.f0[i] - dy;
-            let slope_end = dy - h * self.f1[i] - slope_start;
-            let quartic = h
-                * (D1 * self.f0[i]
-                    + D3 * k3[i]
-                    + D4 * k4[i]
-                    + D5 * k5[i]
-                    + D6 * k6[i]
-                    + D7 * self.f1[i]);
-            y[i] = self.y0[i]
-                + theta * (dy + theta1 * (slope_start + theta * (slope_end + theta1 * quartic)));
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = combine(self.y0[i], theta, &self.coeffs(i));
         }
         y
     }
+
+    /// The extension of the first `n` components with its coefficients computed once:
+    /// for the many evaluations of locating an event, each then costs 8 flops per
+    /// component instead of 25 (bit-identical to `eval`).
+    pub fn polynomial(&self, n: usize) -> DensePolynomial<N> {
+        let mut p = DensePolynomial {
+            t0: self.t0,
+            h: self.h,
+            y0: [0.0; N],
+            coeffs: [[0.0; 4]; N],
+        };
+        for i in 0..n.min(N) {
+            p.y0[i] = self.y0[i];
+            p.coeffs[i] = self.coeffs(i);
+        }
+        p
+    }
+}
+
+/// The continuous extension of one step, with the coefficients of its first components.
+pub struct DensePolynomial<const N: usize> {
+    t0: f64,
+    h: f64,
+    y0: [f64; N],
+    coeffs: [[f64; 4]; N],
+}
+
+impl<const N: usize> DensePolynomial<N> {
+    /// The first `n` components at `t` (n at most the `n` it was built with), as
+    /// `StepData::eval`; the others are zero. Inlined so that `n`, a constant of the
+    /// system, fixes the loop at compile time.
+    #[inline(always)]
+    pub fn eval(&self, t: f64, n: usize) -> [f64; N] {
+        let theta = (t - self.t0) / self.h;
+        let mut y = [0.0; N];
+        for i in 0..n.min(N) {
+            y[i] = combine(self.y0[i], theta, &self.coeffs[i]);
+        }
+        y
+    }
+}
+
+#[inline(always)]
+fn combine(y0: f64, theta: f64, [dy, slope_start, slope_end, quartic]: &[f64; 4]) -> f64 {
+    let theta1 = 1.0 - theta;
+    y0 + theta * (dy + theta1 * (slope_start + theta * (slope_end + theta1 * quartic)))
 }

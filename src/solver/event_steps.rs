@@ -49,7 +49,9 @@ impl<const N: usize> Integrator<N> {
     ) -> Located {
         let n_events = S::N_EVENTS;
         let signs = self.event_signs.unwrap_or(0);
-        let step = self.step_data(self.t, h, &self.y, &self.f, &self.y_new, &self.f_new);
+        let step = self
+            .step_data(self.t, h, &self.y, &self.f, &self.y_new, &self.f_new)
+            .polynomial(S::EVENT_STATES);
         let width = (EVENT_WIDTH * h).max(4.0 * f64::EPSILON * self.t.abs().max(t1.abs()));
         let mut g_start = [0.0; MAX_EVENTS];
         sys.events(self.t, &self.y, &mut g_start[..n_events]);
@@ -58,7 +60,7 @@ impl<const N: usize> Integrator<N> {
         for index in (0..n_events).filter(|k| crossed & (1 << k) != 0) {
             let rising = signs & (1 << index) == 0;
             let event_at = |t: f64| {
-                sys.events(t, &step.eval(t), &mut g[..n_events]);
+                sys.events(t, &step.eval(t, S::EVENT_STATES), &mut g[..n_events]);
                 g[index]
             };
             brackets[index] = Some(locate(

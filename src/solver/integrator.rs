@@ -195,7 +195,40 @@ impl<const N: usize> Integrator<N> {
 
     /// Integrates to exactly `t_end`, calling `on_event` at each located event (with the
     /// state there). On error the integrator stays at its last accepted step.
+    ///
+    /// On a CPU with AVX the same code runs compiled for AVX (chosen at run time, so the
+    /// library still runs on any x86-64): three-operand instructions and four-wide
+    /// vectors. Without FMA contraction every operation rounds as in SSE2, so both paths
+    /// give bit-identical results.
     pub fn advance_to<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        on_event: &mut impl FnMut(&Event, &[f64; N]),
+    ) -> Result<(), SolverError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX, checked just above.
+            return unsafe { self.advance_to_avx(sys, t_end, on_event) };
+        }
+        self.advance_to_any(sys, t_end, on_event)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn advance_to_avx<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t_end: f64,
+        on_event: &mut impl FnMut(&Event, &[f64; N]),
+    ) -> Result<(), SolverError> {
+        self.advance_to_any(sys, t_end, on_event)
+    }
+
+    /// `advance_to` for whatever instruction set the caller is compiled for (inlined into
+    /// each caller for that reason).
+    #[inline(always)]
+    fn advance_to_any<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
         t_end: f64,

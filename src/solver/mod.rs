@@ -28,6 +28,9 @@ pub use state::{SolverState, Stats};
 pub trait OdeSystem<const N: usize> {
     /// Number of event functions (at most `MAX_EVENTS`).
     const N_EVENTS: usize;
+    /// The event functions read only `y[..EVENT_STATES]`: locating an event computes
+    /// only these components of the dense output (the others are passed as zero).
+    const EVENT_STATES: usize = N;
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
     /// Event functions; the integrator locates the times where one changes sign.
     fn events(&self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}

@@ -7,6 +7,8 @@ use super::OdeSystem;
 impl<const N: usize> Integrator<N> {
     /// One Dormand-Prince step of size h from (t, y) to t1 (= t + h up to round-off):
     /// stages into `k`, the result into `y_new`, `f_new`. Returns the scaled RMS error.
+    /// Inlined, with the system's rhs, into each instruction-set variant of `advance_to`.
+    #[inline(always)]
     pub(super) fn try_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) -> f64 {
         let (t, y, k1) = (self.t, &self.y, &self.f);
         let mut tmp = [0.0; N];
@@ -38,25 +40,26 @@ impl<const N: usize> Integrator<N> {
         }
         sys.rhs(t1, &self.y_new, &mut self.f_new);
         self.stats.rhs_evals += 6;
-        // Four partial sums: a single running sum is a chain of dependent additions
-        // that the compiler may not reorder, and it was the slowest part of a step.
+        // The scaled errors first, in a loop of its own that the compiler vectorises;
+        // then four partial sums of their squares: a single running sum is a chain of
+        // dependent additions that the compiler may not reorder. Written as one loop with
+        // the sums, it stayed scalar and was a third of the integrator's own instructions.
         let f_new = &self.f_new;
-        let inv_tol = &self.inv_tol;
-        let scaled = |i: usize| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f_new[i])
-                * inv_tol[i]
-        };
+        let mut scaled = [0.0; N];
+        for i in 0..N {
+            scaled[i] = h
+                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * f_new[i])
+                * self.inv_tol[i];
+        }
         let mut partial = [0.0; 4];
-        let mut i = 0;
-        while i + 4 <= N {
-            for (j, p) in partial.iter_mut().enumerate() {
-                let e = scaled(i + j);
+        let quads = scaled.chunks_exact(4);
+        let rest = quads.remainder();
+        for quad in quads {
+            for (p, e) in partial.iter_mut().zip(quad) {
                 *p += e * e;
             }
-            i += 4;
         }
-        for i in i..N {
-            let e = scaled(i);
+        for e in rest {
             partial[0] += e * e;
         }
         ((partial[0] + partial[1] + (partial[2] + partial[3])) / N as f64).sqrt()

@@ -31,7 +31,8 @@ impl Runner<'_> {
                 return self.call(&Call::ExitInitialization(*t));
             }
             Call::Platform => {
-                let platform = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetTypesPlatform.unwrap())()) };
+                let platform =
+                    unsafe { std::ffi::CStr::from_ptr((f.fmi2GetTypesPlatform.unwrap())()) };
                 let version = unsafe { std::ffi::CStr::from_ptr((f.fmi2GetVersion.unwrap())()) };
                 if platform.to_bytes() != b"default" || version.to_bytes() != b"2.0" {
                     return Err(format!("platform {platform:?}, version {version:?}"));
@@ -58,7 +59,9 @@ impl Runner<'_> {
         if status == ERROR && !refusal_may_change {
             if let (Some(before), Some(after)) = (before, self.snapshot(target)) {
                 if before != after {
-                    return Err(format!("{function} answered fmi2Error but changed the state"));
+                    return Err(format!(
+                        "{function} answered fmi2Error but changed the state"
+                    ));
                 }
             }
         }
@@ -89,8 +92,15 @@ impl Runner<'_> {
     }
 
     fn instantiate(&mut self, call: &Call) -> Result<(), Violation> {
-        let Call::Instantiate { slot, null_name, fmu_type, guid, resource, callbacks, logging_on } =
-            *call
+        let Call::Instantiate {
+            slot,
+            null_name,
+            fmu_type,
+            guid,
+            resource,
+            callbacks,
+            logging_on,
+        } = *call
         else {
             unreachable!()
         };
@@ -106,11 +116,15 @@ impl Runner<'_> {
         let functions = self.host.callbacks(callbacks != 6);
         let created = unsafe {
             (self.fmu.fmi2Instantiate.unwrap())(
-                if null_name { null() } else { name_c.as_ptr().cast() },
+                if null_name {
+                    null()
+                } else {
+                    name_c.as_ptr().cast()
+                },
                 fmu_type,
                 match guid {
-                    0..=5 => self.guid.as_ptr(),
-                    6 => wrong_guid.as_ptr(),
+                    0..=13 => self.guid.as_ptr(),
+                    14 => wrong_guid.as_ptr(),
                     _ => null(),
                 },
                 match resource {
@@ -127,12 +141,14 @@ impl Runner<'_> {
         let end = name_c.len() - 1;
         name_c[..end].fill(b'x');
         let log = self.host.take();
-        let valid = !null_name && fmu_type == 1 && guid <= 5 && callbacks != 7;
+        let valid = !null_name && fmu_type == 1 && guid <= 13 && callbacks != 7;
         if created.is_null() == valid {
             return Err(format!("fmi2Instantiate returned {created:?}; log {log:?}"));
         }
         if created.is_null() {
-            let logged = log.iter().any(|l| l.status == ERROR && l.category == CATEGORIES[0]);
+            let logged = log
+                .iter()
+                .any(|l| l.status == ERROR && l.category == CATEGORIES[0]);
             if callbacks != 6 && callbacks != 7 && !logged {
                 return Err(format!("refused instantiation not logged: {log:?}"));
             }
@@ -217,9 +233,20 @@ pub fn state_bytes(runner: &Runner, source: &StateSource) -> (Vec<u8>, bool, Pha
 }
 
 pub fn value_type_arrays(of: Type, values: &[f64]) -> (Vec<f64>, Vec<i32>, Vec<CString>) {
-    let texts = values.iter().map(|v| CString::new(format!("{v}")).unwrap()).collect();
+    let texts = values
+        .iter()
+        .map(|v| CString::new(format!("{v}")).unwrap())
+        .collect();
     match of {
-        Type::Boolean => (Vec::new(), values.iter().map(|v| (v.to_bits() % 3) as i32).collect(), texts),
-        _ => (values.to_vec(), values.iter().map(|&v| integer(v)).collect(), texts),
+        Type::Boolean => (
+            Vec::new(),
+            values.iter().map(|v| (v.to_bits() % 3) as i32).collect(),
+            texts,
+        ),
+        _ => (
+            values.to_vec(),
+            values.iter().map(|&v| integer(v)).collect(),
+            texts,
+        ),
     }
 }

@@ -50,12 +50,7 @@ pub const DISCARD: h::fmi2Status = h::fmi2Status_fmi2Discard;
 pub const ERROR: h::fmi2Status = h::fmi2Status_fmi2Error;
 pub const FATAL: h::fmi2Status = h::fmi2Status_fmi2Fatal;
 
-pub const CATEGORIES: [&str; 4] = [
-    "logStatusError",
-    "logStatusWarning",
-    "logEvents",
-    "logAll",
-];
+pub const CATEGORIES: [&str; 4] = ["logStatusError", "logStatusWarning", "logEvents", "logAll"];
 
 /// An instance as the harness knows it.
 pub struct Instance {

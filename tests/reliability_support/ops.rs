@@ -225,7 +225,13 @@ impl<'a> Bytes<'a> {
         Values::Given { vrs, values }
     }
     fn of_type(&mut self) -> Type {
-        self.pick(&[Type::Real, Type::Real, Type::Integer, Type::Boolean, Type::String])
+        self.pick(&[
+            Type::Real,
+            Type::Real,
+            Type::Integer,
+            Type::Boolean,
+            Type::String,
+        ])
     }
     fn state_source(&mut self) -> StateSource {
         let buffer = self.u8() as usize % BUFFER_SLOTS;
@@ -254,11 +260,11 @@ impl<'a> Bytes<'a> {
     /// The next call; `known_vrs` are the model description's value references.
     pub fn call(&mut self, known_vrs: &[u32]) -> Call {
         match self.u8() % 32 {
-            0 | 1 => Call::Instantiate {
+            0 | 1 | 22 => Call::Instantiate {
                 slot: self.u8() as usize % SLOTS,
-                null_name: self.u8() % 16 == 15,
-                fmu_type: self.pick(&[1, 1, 1, 1, 0, 2, u32::MAX]),
-                guid: self.u8() % 8,
+                null_name: self.u8() % 32 == 31,
+                fmu_type: self.pick(&[1, 1, 1, 1, 1, 1, 1, 0, 2, u32::MAX]),
+                guid: self.u8() % 16,
                 resource: self.u8() % 4,
                 callbacks: self.u8() % 8,
                 logging_on: self.flag(),
@@ -325,7 +331,7 @@ impl<'a> Bytes<'a> {
                 time_offset: self.u8(),
                 h: self.pick(&STEP_SIZES),
             },
-            22 => match self.u8() % 3 {
+            23 => match self.u8() % 3 {
                 0 => Call::InputDerivatives {
                     target: self.target(),
                     values: self.values(known_vrs),
@@ -339,7 +345,7 @@ impl<'a> Bytes<'a> {
                 },
                 _ => Call::Platform,
             },
-            23 | 31 => Call::Unsupported {
+            31 => Call::Unsupported {
                 target: self.target(),
                 which: self.u8() % 13,
             },

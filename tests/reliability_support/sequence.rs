@@ -98,7 +98,9 @@ impl<'a> Runner<'a> {
     }
 
     fn phase(&self, target: Option<usize>) -> Option<Phase> {
-        target.and_then(|s| self.instances[s].as_ref()).map(|i| i.phase)
+        target
+            .and_then(|s| self.instances[s].as_ref())
+            .map(|i| i.phase)
     }
 
     /// Checks `status` against `expect` and the log since the call, returning whether the
@@ -136,9 +138,8 @@ impl<'a> Runner<'a> {
                 instance.phase
             ));
         }
-        let enabled = |k: usize| {
-            instance.categories[k] || categories_after.is_some_and(|after| after[k])
-        };
+        let enabled =
+            |k: usize| instance.categories[k] || categories_after.is_some_and(|after| after[k]);
         for line in &log {
             let category = CATEGORIES.iter().position(|c| *c == line.category);
             let well_formed = line.instance == instance.name
@@ -161,7 +162,9 @@ impl<'a> Runner<'a> {
             return Err(format!("logged without a logger: {log:?}"));
         }
         if status == ERROR && told(0) && !logged(ERROR, CATEGORIES[0]) {
-            return Err(format!("{function}: fmi2Error without a logged error: {log:?}"));
+            return Err(format!(
+                "{function}: fmi2Error without a logged error: {log:?}"
+            ));
         }
         if status == ERROR && !in_phase {
             let named = |m: &str| m.starts_with(function) && m.contains(": not allowed in state ");
@@ -170,7 +173,9 @@ impl<'a> Runner<'a> {
             }
         }
         if status == DISCARD && told(1) && !logged(DISCARD, CATEGORIES[1]) {
-            return Err(format!("{function}: fmi2Discard without a warning: {log:?}"));
+            return Err(format!(
+                "{function}: fmi2Discard without a warning: {log:?}"
+            ));
         }
         Ok(in_phase && status != ERROR)
     }
@@ -203,7 +208,12 @@ impl<'a> Runner<'a> {
 
     /// After a discarded step: stepFailed, fmi2Terminated true, and the last successful
     /// time within the step.
-    pub fn check_discard(&mut self, target: Option<usize>, t: f64, h: f64) -> Result<(), Violation> {
+    pub fn check_discard(
+        &mut self,
+        target: Option<usize>,
+        t: f64,
+        h: f64,
+    ) -> Result<(), Violation> {
         let c = self.component(target);
         let (mut last, mut terminated) = (f64::NAN, 0);
         let (s1, s2) = unsafe {

@@ -38,38 +38,71 @@ impl Runner<'_> {
             .map_or(f64::NAN, |i| i.time);
         Ok(match call {
             Call::GetState { slot, null, .. } => {
-                let mut pointer = self.states[*slot].as_ref().map_or(null_mut(), |s| s.pointer);
-                let at = if *null { null_mut() } else { &mut pointer as *mut _ };
+                let mut pointer = self.states[*slot]
+                    .as_ref()
+                    .map_or(null_mut(), |s| s.pointer);
+                let at = if *null {
+                    null_mut()
+                } else {
+                    &mut pointer as *mut _
+                };
                 let status = unsafe { (f.fmi2GetFMUstate.unwrap())(c, at) };
                 let e = expect(ALL, only(!*null));
                 if self.check(target, "fmi2GetFMUstate", e, status, None)? {
                     let phase = phase.expect("taken on an instance");
                     let trusted = self.instance(target).bounded;
-                    self.states[*slot] = Some(Saved { pointer, phase, time, trusted });
+                    self.states[*slot] = Some(Saved {
+                        pointer,
+                        phase,
+                        time,
+                        trusted,
+                    });
                 }
                 ("fmi2GetFMUstate", status, false)
             }
             Call::SetState { slot, .. } => {
-                let saved = self.states[*slot].as_ref().map(|s| (s.pointer, s.phase, s.time, s.trusted));
+                let saved = self.states[*slot]
+                    .as_ref()
+                    .map(|s| (s.pointer, s.phase, s.time, s.trusted));
                 let pointer = saved.map_or(null_mut(), |s| s.0);
                 let status = unsafe { (f.fmi2SetFMUstate.unwrap())(c, pointer) };
-                let rule = phase.zip(saved).and_then(|(now, s)| phase_after_restore(now, s.1));
+                let rule = phase
+                    .zip(saved)
+                    .and_then(|(now, s)| phase_after_restore(now, s.1));
                 let statuses = match saved {
                     None => ONLY_ERROR,
                     Some((_, _, _, true)) => only(rule.is_some()),
                     Some(_) => ANY,
                 };
-                if self.check(target, "fmi2SetFMUstate", expect(ALL, statuses), status, None)? {
+                if self.check(
+                    target,
+                    "fmi2SetFMUstate",
+                    expect(ALL, statuses),
+                    status,
+                    None,
+                )? {
                     let (_, _, saved_time, trusted) = saved.expect("a state was set");
                     self.restored(target, rule, saved_time, trusted)?;
                 }
                 ("fmi2SetFMUstate", status, false)
             }
             Call::FreeState { slot, null, .. } => {
-                let mut pointer = self.states[*slot].as_ref().map_or(null_mut(), |s| s.pointer);
-                let at = if *null { null_mut() } else { &mut pointer as *mut _ };
+                let mut pointer = self.states[*slot]
+                    .as_ref()
+                    .map_or(null_mut(), |s| s.pointer);
+                let at = if *null {
+                    null_mut()
+                } else {
+                    &mut pointer as *mut _
+                };
                 let status = unsafe { (f.fmi2FreeFMUstate.unwrap())(c, at) };
-                if self.check(target, "fmi2FreeFMUstate", expect(ALL, only(!*null)), status, None)? {
+                if self.check(
+                    target,
+                    "fmi2FreeFMUstate",
+                    expect(ALL, only(!*null)),
+                    status,
+                    None,
+                )? {
                     if !pointer.is_null() {
                         return Err("fmi2FreeFMUstate left the pointer set".into());
                     }
@@ -78,16 +111,29 @@ impl Runner<'_> {
                 ("fmi2FreeFMUstate", status, false)
             }
             Call::SerializedSize { slot, null, .. } => {
-                let pointer = self.states[*slot].as_ref().map_or(null_mut(), |s| s.pointer);
+                let pointer = self.states[*slot]
+                    .as_ref()
+                    .map_or(null_mut(), |s| s.pointer);
                 let mut size = 0usize;
-                let at = if *null { null_mut() } else { &mut size as *mut usize };
+                let at = if *null {
+                    null_mut()
+                } else {
+                    &mut size as *mut usize
+                };
                 let status = unsafe { (f.fmi2SerializedFMUstateSize.unwrap())(c, pointer, at) };
                 let e = expect(ALL, only(!*null && !pointer.is_null()));
                 self.check(target, "fmi2SerializedFMUstateSize", e, status, None)?;
                 ("fmi2SerializedFMUstateSize", status, false)
             }
-            Call::Serialize { slot, buffer, size_delta, .. } => {
-                let saved = self.states[*slot].as_ref().map(|s| (s.pointer, s.phase, s.time, s.trusted));
+            Call::Serialize {
+                slot,
+                buffer,
+                size_delta,
+                ..
+            } => {
+                let saved = self.states[*slot]
+                    .as_ref()
+                    .map(|s| (s.pointer, s.phase, s.time, s.trusted));
                 let pointer = saved.map_or(null_mut(), |s| s.0);
                 let mut needed = 0usize;
                 if !pointer.is_null() {
@@ -100,7 +146,13 @@ impl Runner<'_> {
                     (f.fmi2SerializeFMUstate.unwrap())(c, pointer, bytes.as_mut_ptr().cast(), size)
                 };
                 let fits = !pointer.is_null() && *size_delta >= 0;
-                if self.check(target, "fmi2SerializeFMUstate", expect(ALL, only(fits)), status, None)? {
+                if self.check(
+                    target,
+                    "fmi2SerializeFMUstate",
+                    expect(ALL, only(fits)),
+                    status,
+                    None,
+                )? {
                     let (_, phase, time, trusted) = saved.expect("a state was serialized");
                     bytes.truncate(needed);
                     self.buffers[*buffer] = trusted.then_some((bytes, phase, time));
@@ -109,14 +161,38 @@ impl Runner<'_> {
             }
             Call::Deserialize { source, slot, .. } => {
                 let (bytes, exact, saved_phase, saved_time) = state_bytes(self, source);
-                let mut pointer = self.states[*slot].as_ref().map_or(null_mut(), |s| s.pointer);
-                let data = if bytes.is_empty() { null() } else { bytes.as_ptr().cast() };
-                let status =
-                    unsafe { (f.fmi2DeSerializeFMUstate.unwrap())(c, data, bytes.len(), &mut pointer) };
-                let statuses = if exact { ONLY_OK } else if bytes.len() < 16 { ONLY_ERROR } else { ANY };
-                if self.check(target, "fmi2DeSerializeFMUstate", expect(ALL, statuses), status, None)? {
+                let mut pointer = self.states[*slot]
+                    .as_ref()
+                    .map_or(null_mut(), |s| s.pointer);
+                let data = if bytes.is_empty() {
+                    null()
+                } else {
+                    bytes.as_ptr().cast()
+                };
+                let status = unsafe {
+                    (f.fmi2DeSerializeFMUstate.unwrap())(c, data, bytes.len(), &mut pointer)
+                };
+                let statuses = if exact {
+                    ONLY_OK
+                } else if bytes.len() < 16 {
+                    ONLY_ERROR
+                } else {
+                    ANY
+                };
+                if self.check(
+                    target,
+                    "fmi2DeSerializeFMUstate",
+                    expect(ALL, statuses),
+                    status,
+                    None,
+                )? {
                     let phase = if exact { saved_phase } else { Phase::Error };
-                    self.states[*slot] = Some(Saved { pointer, phase, time: saved_time, trusted: exact });
+                    self.states[*slot] = Some(Saved {
+                        pointer,
+                        phase,
+                        time: saved_time,
+                        trusted: exact,
+                    });
                 }
                 ("fmi2DeSerializeFMUstate", status, false)
             }
@@ -124,31 +200,73 @@ impl Runner<'_> {
                 let (vrs, n, given) = arrays(values);
                 let none = matches!(values, Values::NullArrays { .. });
                 let orders = vec![*order; given.len()];
-                let (orders_at, values_at) =
-                    if none { (null(), null()) } else { (orders.as_ptr(), given.as_ptr()) };
-                let status =
-                    unsafe { (f.fmi2SetRealInputDerivatives.unwrap())(c, vrs, n, orders_at, values_at) };
+                let (orders_at, values_at) = if none {
+                    (null(), null())
+                } else {
+                    (orders.as_ptr(), given.as_ptr())
+                };
+                let status = unsafe {
+                    (f.fmi2SetRealInputDerivatives.unwrap())(c, vrs, n, orders_at, values_at)
+                };
                 let e = expect(SETTABLE, if none { ONLY_ERROR } else { ANY });
                 self.check(target, "fmi2SetRealInputDerivatives", e, status, None)?;
                 ("fmi2SetRealInputDerivatives", status, false)
             }
-            Call::StatusQuery { which, kind, null, .. } => {
+            Call::StatusQuery {
+                which, kind, null, ..
+            } => {
                 let (mut real, mut int, mut text) = (f64::NAN, 0i32, std::ptr::null());
                 let mut do_step_status: h::fmi2Status = 0;
                 let status = unsafe {
                     match which {
-                        0 => (f.fmi2GetStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut do_step_status }),
-                        1 => (f.fmi2GetRealStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut real }),
-                        2 => (f.fmi2GetIntegerStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut int }),
-                        3 => (f.fmi2GetBooleanStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut int }),
-                        _ => (f.fmi2GetStringStatus.unwrap())(c, *kind, if *null { null_mut() } else { &mut text }),
+                        0 => (f.fmi2GetStatus.unwrap())(
+                            c,
+                            *kind,
+                            if *null {
+                                null_mut()
+                            } else {
+                                &mut do_step_status
+                            },
+                        ),
+                        1 => (f.fmi2GetRealStatus.unwrap())(
+                            c,
+                            *kind,
+                            if *null { null_mut() } else { &mut real },
+                        ),
+                        2 => (f.fmi2GetIntegerStatus.unwrap())(
+                            c,
+                            *kind,
+                            if *null { null_mut() } else { &mut int },
+                        ),
+                        3 => (f.fmi2GetBooleanStatus.unwrap())(
+                            c,
+                            *kind,
+                            if *null { null_mut() } else { &mut int },
+                        ),
+                        _ => (f.fmi2GetStringStatus.unwrap())(
+                            c,
+                            *kind,
+                            if *null { null_mut() } else { &mut text },
+                        ),
                     }
                 };
                 let answered = !*null
                     && ((*which == 1 && *kind == h::fmi2StatusKind_fmi2LastSuccessfulTime)
                         || (*which == 3 && *kind == h::fmi2StatusKind_fmi2Terminated));
-                let function = ["fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus"][usize::from((*which).min(4))];
-                let taken = self.check(target, function, expect(QUERYABLE, only(answered)), status, None)?;
+                let function = [
+                    "fmi2GetStatus",
+                    "fmi2GetRealStatus",
+                    "fmi2GetIntegerStatus",
+                    "fmi2GetBooleanStatus",
+                    "fmi2GetStringStatus",
+                ][usize::from((*which).min(4))];
+                let taken = self.check(
+                    target,
+                    function,
+                    expect(QUERYABLE, only(answered)),
+                    status,
+                    None,
+                )?;
                 if taken && *which == 1 && !real.is_finite() {
                     return Err(format!("fmi2LastSuccessfulTime {real}"));
                 }
@@ -165,7 +283,13 @@ impl Runner<'_> {
 
     /// After a state was set: the phase the documented rule gives, its time, and whether
     /// its steps are still bounded (a state from altered bytes may carry any maxSteps).
-    fn restored(&mut self, target: Option<usize>, rule: Option<Phase>, time: f64, trusted: bool) -> Result<(), Violation> {
+    fn restored(
+        &mut self,
+        target: Option<usize>,
+        rule: Option<Phase>,
+        time: f64,
+        trusted: bool,
+    ) -> Result<(), Violation> {
         if trusted {
             let phase = rule.ok_or("fmi2SetFMUstate accepted a state its rule refuses")?;
             let instance = self.instance(target);
@@ -221,7 +345,10 @@ impl Runner<'_> {
             ("terminated", Phase::Terminated),
             ("error", Phase::Error),
         ];
-        let message = log.iter().find(|l| l.status == ERROR).map(|l| l.message.clone());
+        let message = log
+            .iter()
+            .find(|l| l.status == ERROR)
+            .map(|l| l.message.clone());
         match message {
             _ if status != ERROR => Err(format!("probe step answered {status}")),
             Some(m) if m.contains("communicationStepSize") => Ok(Phase::StepComplete),
