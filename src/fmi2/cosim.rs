@@ -57,6 +57,12 @@ pub unsafe extern "C" fn fmi2DoStep(
                 let message = format!("communicationStepSize = {h}: it must be positive");
                 return refuse(instance, F, &message);
             }
+            if !(t + h).is_finite() {
+                let message = format!(
+                    "currentCommunicationPoint + communicationStepSize = {t} + {h} is not finite"
+                );
+                return refuse(instance, F, &message);
+            }
             let Some(now) = instance.simulation.as_ref().map(|s| s.time()) else {
                 return refuse(instance, F, "no simulation (not initialized)");
             };

@@ -14,17 +14,23 @@ thread_local! {
 /// The default panic hook prints to stderr, which an FMU must not do. This hook keeps
 /// the message of a panic inside an FMI call for the instance's logger, and hands any
 /// other panic (a host that links this crate as a library) to the previous hook.
+///
+/// The hook captures nothing (its box is zero-sized, so it allocates nothing that a
+/// `dlclose` would leak); the previous hook lives in a static instead.
 fn install_panic_hook() {
+    type Hook = Box<dyn Fn(&panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
+    static PREVIOUS: std::sync::OnceLock<Hook> = std::sync::OnceLock::new();
+    fn hook(info: &panic::PanicHookInfo<'_>) {
+        if INSIDE_FMU_CALL.with(Cell::get) {
+            PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
+        } else if let Some(previous) = PREVIOUS.get() {
+            previous(info);
+        }
+    }
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
-        let previous = panic::take_hook();
-        panic::set_hook(Box::new(move |info| {
-            if INSIDE_FMU_CALL.with(Cell::get) {
-                PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
-            } else {
-                previous(info);
-            }
-        }));
+        let _ = PREVIOUS.set(panic::take_hook());
+        panic::set_hook(Box::new(hook));
     });
 }
 

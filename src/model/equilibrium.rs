@@ -166,6 +166,13 @@ impl GearModel {
                 }
             }
         }
+        // nalgebra's SVD does not return on non-finite entries.
+        if !(a.iter().all(|v| v.is_finite()) && rhs.iter().all(|v| v.is_finite())) {
+            return Err(format!(
+                "the equilibrium equations are not finite (parameters out of range): {}",
+                singular_message(p)
+            ));
+        }
         let sv = a.clone().singular_values();
         let (smax, smin) = (sv.max(), sv.min());
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN singular value is singular too
