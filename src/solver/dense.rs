@@ -79,8 +79,9 @@ impl<const N: usize> DensePolynomial<N> {
     pub fn eval(&self, t: f64, n: usize) -> [f64; N] {
         let theta = (t - self.t0) / self.h;
         let mut y = [0.0; N];
-        for i in 0..n.min(N) {
-            y[i] = combine(self.y0[i], theta, &self.coeffs[i]);
+        let parts = y.iter_mut().zip(&self.y0).zip(&self.coeffs);
+        for ((yi, y0), coeffs) in parts.take(n) {
+            *yi = combine(*y0, theta, coeffs);
         }
         y
     }
