@@ -18,8 +18,8 @@ Through the FMU every point starts from its own equilibrium: FMI 2.0 fixes the p
 at initialization and a saved FMU state belongs to its parameters, so a point cannot
 continue from another point's state; continuation (up and down) sweeps are the Rust tool's.
 The call sequence is the Rust tool's exactly (the settling window in one fmi2DoStep, then
-one step per sample), so an independent sweep gives the same numbers either way. The FMU
-has no deflection-rate output, so the Poincare rate columns are written as nan.
+one step per sample), so an independent sweep gives the same numbers either way. The
+Poincare rates come from the FMU's `mesh.left.deltaDot` / `mesh.right.deltaDot`.
 """
 
 import argparse
@@ -146,6 +146,7 @@ def run_point(slave, settings, plan):
         period = 2.0 * math.pi / (z_p * speed)
         forces = [slave.vr(f"mesh.{h}.F") for h in HELICES]
         deflections = [slave.vr(f"mesh.{h}.delta") for h in HELICES]
+        rates = [slave.vr(f"mesh.{h}.deltaDot") for h in HELICES]
         contacts = [slave.vr(f"mesh.{h}.contact") for h in HELICES]
 
         t = 0.0
@@ -167,7 +168,7 @@ def run_point(slave, settings, plan):
             t_next = record_start + n * dt
             slave.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t)
             t = t_next
-            values = slave.fmu.getReal(forces + deflections)
+            values = slave.fmu.getReal(forces + deflections + rates)
             state = slave.fmu.getInteger(contacts)
             for i in range(2):
                 force = values[i]
@@ -178,7 +179,7 @@ def run_point(slave, settings, plan):
                 elif state[i] == -1:
                     back_side[i] += 1
             if n % samples == 0:
-                poincare.append((n // samples, t, values[2], values[3]))
+                poincare.append((n // samples, t, values[2], values[4], values[3], values[5]))
         if n_samples == 0:
             raise ValueError("the recording window is empty (record periods = 0)")
         statistics = [
@@ -267,10 +268,10 @@ def write_poincare(points, column, path):
             "delta_r,delta_dot_r\n"
         )
         for p in points:
-            for period, t, delta_l, delta_r in p["poincare"]:
+            for period, t, delta_l, rate_l, delta_r, rate_r in p["poincare"]:
                 f.write(
                     f"independent,{p['index']},{p['index']},{column},{p['value']!r},{p['speed_rpm']!r},"
-                    f"{period},{t!r},{delta_l!r},nan,{delta_r!r},nan\n"
+                    f"{period},{t!r},{delta_l!r},{rate_l!r},{delta_r!r},{rate_r!r}\n"
                 )
 
 
@@ -287,7 +288,7 @@ def write_figures(points, param, half_backlash, out):
     fig, axes = plt.subplots(2, 1, figsize=(14, 11))
     for helix, ax in enumerate(axes):
         xs = [p["value"] for p in points for _ in p["poincare"]]
-        ys = [q[2 + helix] * 1e6 for p in points for q in p["poincare"]]
+        ys = [q[2 + 2 * helix] * 1e6 for p in points for q in p["poincare"]]
         ax.scatter(xs, ys, s=2, color=colour, alpha=0.55, label="independent points")
         for sign in (-1, 1):
             ax.axhline(sign * half_backlash * 1e6, color="black", linestyle="--", linewidth=1)

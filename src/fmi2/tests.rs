@@ -22,11 +22,11 @@ fn start_values_are_the_model_defaults() {
 fn table_is_sorted_and_complete() {
     assert!(table::VARIABLES.windows(2).all(|w| w[0].vr < w[1].vr));
     let count = |f: fn(Kind) -> bool| table::VARIABLES.iter().filter(|v| f(v.kind)).count();
-    // MODEL.md section 7: 2 x 8 per helix, 2 totals, 4 speeds/angles, 12 coordinates,
+    // MODEL.md section 7: 2 x 9 per helix (with the deflection rate), 2 totals, 4 speeds/angles, 12 coordinates,
     // 12 p, 8 reactions; section 8: 36 parameters and 4 options; 3 solver options.
     assert_eq!(
         count(|k| matches!(k, Kind::RealOutput(_) | Kind::IntegerOutput(_))),
-        54
+        56
     );
     let parameters = count(|k| {
         matches!(

@@ -84,6 +84,9 @@ def test_dask_poincare_deflections_equal_the_rust_sweep(sweeps):
         for column in ("time", "delta_l", "delta_r"):
             a, b = float(r[column]), float(d[column])
             assert math.isclose(a, b, rel_tol=1e-12), f"{column} at {r}: Rust {a}, Dask {b}"
-        # The FMU reports no deflection rate.
-        assert math.isnan(float(d["delta_dot_l"]))
-        assert math.isfinite(float(r["delta_dot_l"]))
+        # The rates pass through zero, so they are compared on the scale of the largest.
+        for column in ("delta_dot_l", "delta_dot_r"):
+            a, b = float(r[column]), float(d[column])
+            scale = max(abs(float(q[column])) for q in rust)
+            assert scale > 0.0 and abs(a - b) <= 1e-12 * scale, (
+                f"{column} at {r}: Rust {a}, Dask {b}")
