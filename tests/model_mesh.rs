@@ -15,10 +15,10 @@ fn arbitrary_state(seed: u64) -> [f64; 24] {
         s ^= s << 17;
         let u = (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
         *v = match (k < 12, k % 3) {
-            (true, 2) => 10.0 * u,       // angles (rad)
-            (true, _) => 2e-4 * u,       // displacements (m)
+            (true, 2) => 10.0 * u,          // angles (rad)
+            (true, _) => 2e-4 * u,          // displacements (m)
             (false, 2) => 500.0 + 20.0 * u, // speeds (rad/s)
-            (false, _) => 0.5 * u,       // velocities (m/s)
+            (false, _) => 0.5 * u,          // velocities (m/s)
         };
     }
     y
@@ -51,7 +51,11 @@ fn hand_mesh(p: &Params, i: usize, t: f64, y: &[f64; 24]) -> (f64, f64, f64, f64
     let rate = du * cb + s * (y[12 + pi + 1] - y[12 + gi + 1]) * sb - de;
     let f = mesh::dead_zone(delta, p.b_n);
     let c = 2.0 * p.zeta_m * (k * g.m_e).sqrt();
-    let force = if p.damping_in_backlash || delta.abs() > p.b_n { k * f + c * rate } else { 0.0 };
+    let force = if p.damping_in_backlash || delta.abs() > p.b_n {
+        k * f + c * rate
+    } else {
+        0.0
+    };
     (k, delta, rate, u, force)
 }
 
@@ -64,19 +68,51 @@ fn mesh_formulas_at_arbitrary_states() {
     let d = Params::default();
     let cases = [
         d.clone(),
-        Params { mesh_phase: MeshPhase::Time, phi_k_r: 1.0, ..d.clone() },
-        Params { e_m_l: 3e-6, e_m_r: -2e-6, e_a_l: 4e-6, e_a_r: 1e-6, phi_e_l: 0.3, phi_e_r: 2.0, ..d.clone() },
-        Params { e_a_l: 4e-6, e_a_r: 1e-6, phi_e_r: 2.0, phi_k_l: 0.5, mesh_phase: MeshPhase::Time, ..d.clone() },
-        Params { damping_in_backlash: false, ..d.clone() },
-        Params { k_ma: 0.0, b_n: 0.0, ..d.clone() },
-        Params { beta: 0.0, ..d.clone() },
+        Params {
+            mesh_phase: MeshPhase::Time,
+            phi_k_r: 1.0,
+            ..d.clone()
+        },
+        Params {
+            e_m_l: 3e-6,
+            e_m_r: -2e-6,
+            e_a_l: 4e-6,
+            e_a_r: 1e-6,
+            phi_e_l: 0.3,
+            phi_e_r: 2.0,
+            ..d.clone()
+        },
+        Params {
+            e_a_l: 4e-6,
+            e_a_r: 1e-6,
+            phi_e_r: 2.0,
+            phi_k_l: 0.5,
+            mesh_phase: MeshPhase::Time,
+            ..d.clone()
+        },
+        Params {
+            damping_in_backlash: false,
+            ..d.clone()
+        },
+        Params {
+            k_ma: 0.0,
+            b_n: 0.0,
+            ..d.clone()
+        },
+        Params {
+            beta: 0.0,
+            ..d.clone()
+        },
     ];
     for (n, p) in cases.iter().enumerate() {
         let m = GearModel::new(p.clone()).unwrap();
         for seed in 1..50u64 {
             let y = arbitrary_state(seed * 7919 + n as u64);
             let t = seed as f64 * 1.37e-3;
-            let tq = Torques { motor: 250.0, load: 800.0 };
+            let tq = Torques {
+                motor: 250.0,
+                load: 800.0,
+            };
             let o = m.outputs(t, &y, tq);
             for i in 0..2 {
                 let (k, delta, rate, u, force) = hand_mesh(p, i, t, &y);
@@ -100,9 +136,15 @@ fn mesh_formulas_at_arbitrary_states() {
             }
             assert_eq!(o.force_y_total, o.mesh[0].force_y + o.mesh[1].force_y);
             assert_eq!(o.force_z_net, o.mesh[0].force_z + o.mesh[1].force_z);
-            assert_eq!(m.contact_states(t, &y), [o.mesh[0].contact, o.mesh[1].contact]);
+            assert_eq!(
+                m.contact_states(t, &y),
+                [o.mesh[0].contact, o.mesh[1].contact]
+            );
             // Events are the deflections against the backlash.
-            let sys = GearSystem { model: &m, inputs: TorqueRamp::constant(tq) };
+            let sys = GearSystem {
+                model: &m,
+                inputs: TorqueRamp::constant(tq),
+            };
             let mut g = [0.0; 4];
             sys.events(t, &y, &mut g);
             assert_eq!(g[0], o.mesh[0].deflection - p.b_n);
@@ -121,9 +163,19 @@ fn mesh_formulas_at_arbitrary_states() {
             close(o.p[11], geo.rb_gear * y[11] / l, 1.0, "p_12");
             let wn = geo.w_n;
             let c_py = 2.0 * p.xi_py * geo.m_pinion_half * wn;
-            close(o.bearings.pinion_fy[1], p.k_py * y[3] + c_py * y[15], 1e4, "pinion Fy");
+            close(
+                o.bearings.pinion_fy[1],
+                p.k_py * y[3] + c_py * y[15],
+                1e4,
+                "pinion Fy",
+            );
             let c_gz = 2.0 * p.xi_gz * geo.m_gear_half * wn;
-            close(o.bearings.gear_fz[0], p.k_gz * y[7] + c_gz * y[19], 1e4, "gear Fz");
+            close(
+                o.bearings.gear_fz[0],
+                p.k_gz * y[7] + c_gz * y[19],
+                1e4,
+                "gear Fz",
+            );
             assert_eq!(o.time, t);
         }
     }
@@ -136,7 +188,11 @@ fn damping_in_backlash_switch() {
     let mut y = [0.0; 24];
     y[12] = 0.3; // pinion half l moving towards the gear
     let on = GearModel::new(d.clone()).unwrap();
-    let off = GearModel::new(Params { damping_in_backlash: false, ..d.clone() }).unwrap();
+    let off = GearModel::new(Params {
+        damping_in_backlash: false,
+        ..d.clone()
+    })
+    .unwrap();
     let (a, b) = (on.mesh(0, 0.0, &y), off.mesh(0, 0.0, &y));
     assert_eq!(mesh::contact_state(a.delta, d.b_n), 0);
     assert!(a.force > 0.0 && (a.force - a.c * a.rate).abs() < 1e-9);
@@ -153,7 +209,10 @@ fn damping_in_backlash_switch() {
 
 #[test]
 fn torsional_only_locks_translations() {
-    let p = Params { torsional_only: true, ..Params::default() };
+    let p = Params {
+        torsional_only: true,
+        ..Params::default()
+    };
     let m = GearModel::new(p).unwrap();
     let mut y = arbitrary_state(3);
     for b in [0, 3, 6, 9] {
@@ -177,17 +236,32 @@ fn torsional_only_locks_translations() {
 fn torque_ramp() {
     let r = TorqueRamp {
         t0: 1.0,
-        start: Torques { motor: 300.0, load: 900.0 },
-        rate: Torques { motor: 10.0, load: -30.0 },
+        start: Torques {
+            motor: 300.0,
+            load: 900.0,
+        },
+        rate: Torques {
+            motor: 10.0,
+            load: -30.0,
+        },
     };
     assert_eq!(r.at(1.0), r.start);
-    assert_eq!(r.at(3.0), Torques { motor: 320.0, load: 840.0 });
+    assert_eq!(
+        r.at(3.0),
+        Torques {
+            motor: 320.0,
+            load: 840.0
+        }
+    );
     let c = TorqueRamp::constant(Torques::default());
     assert_eq!(c.at(123.0), Torques::default());
     // The system sees the ramp: a higher motor torque accelerates the pinion more.
     let m = GearModel::new(Params::default()).unwrap();
     let y = m.initial_state(Torques::default()).unwrap();
-    let s = GearSystem { model: &m, inputs: r };
+    let s = GearSystem {
+        model: &m,
+        inputs: r,
+    };
     let (mut d1, mut d2) = ([0.0; 24], [0.0; 24]);
     s.rhs(1.0, &y, &mut d1);
     s.rhs(3.0, &y, &mut d2);
