@@ -196,6 +196,14 @@ impl Simulation {
     /// nothing changes).
     pub fn set_torques(&mut self, torques: Torques) -> Result<(), SimError> {
         check_torques(torques, TORQUE_NAMES)?;
+        // Masters set every input before every step, mostly to the value it already has:
+        // the system is then unchanged and the integrator's last derivative stays valid,
+        // which spares one rhs evaluation per call at short communication steps.
+        let unchanged = self.inputs.rate == Torques { motor: 0.0, load: 0.0 }
+            && self.inputs.start == torques;
+        if unchanged {
+            return Ok(());
+        }
         self.inputs = TorqueRamp {
             t0: self.time(),
             ..TorqueRamp::constant(torques)

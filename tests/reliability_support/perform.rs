@@ -298,8 +298,8 @@ impl Runner<'_> {
         // larger of |time| and h; the step then ends at t + h.
         let matches = (t - now).abs() <= 1e-9 * now.abs().max(h);
         let good = h > 0.0 && h.is_finite() && matches && now.is_finite();
-        // A step whose end overflows f64 is answered with fmi2Error and leaves the
-        // instance in error (src/fmi2/cosim.rs; see docs/reliability.md, findings).
+        // A step whose end overflows f64 is refused with fmi2Error like every other bad
+        // argument, and nothing changes (src/fmi2/cosim.rs; docs/reliability.md, findings).
         let overflows = good && !(t + h).is_finite();
         let status = unsafe { (self.fmu.fmi2DoStep.unwrap())(c, t, h, 1) };
         let statuses: &'static [h::fmi2Status] = match (good, now.is_finite()) {
@@ -324,8 +324,6 @@ impl Runner<'_> {
             self.instance(target).phase = Phase::StepFailed;
             // The step ran from the FMU's time, which t matched only to the tolerance.
             self.check_discard(target, t.min(now), t + h - t.min(now))?;
-        } else if in_phase && overflows {
-            self.instance(target).phase = Phase::Error;
         } else if in_phase && status == ERROR && !now.is_finite() {
             // A state from altered bytes: the harness learns its time from the FMU.
             let mut last = f64::NAN;
@@ -339,6 +337,6 @@ impl Runner<'_> {
             self.host.take();
             self.instance(target).time = last;
         }
-        Ok(("fmi2DoStep", status, overflows || !now.is_finite()))
+        Ok(("fmi2DoStep", status, !now.is_finite()))
     }
 }
