@@ -162,6 +162,11 @@ impl Simulation {
             h_min: H_MIN_PER_NATURAL_TIME / model.geometry().w_n,
             max_steps_per_call: options.max_steps_per_call,
         };
+        if let Some((name, v)) = model.outputs(t_start, &y0, torques).first_non_finite() {
+            return Err(SimError::Initial(format!(
+                "the parameters give {name} = {v} at the start: they are out of any physical range"
+            )));
+        }
         let integrator =
             Integrator::new(settings, t_start, y0).map_err(|e| SimError::Initial(e.to_string()))?;
         let inputs = TorqueRamp {
@@ -199,7 +204,11 @@ impl Simulation {
         // Masters set every input before every step, mostly to the value it already has:
         // the system is then unchanged and the integrator's last derivative stays valid,
         // which spares one rhs evaluation per call at short communication steps.
-        let unchanged = self.inputs.rate == Torques { motor: 0.0, load: 0.0 }
+        let unchanged = self.inputs.rate
+            == Torques {
+                motor: 0.0,
+                load: 0.0,
+            }
             && self.inputs.start == torques;
         if unchanged {
             return Ok(());

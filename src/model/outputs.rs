@@ -58,3 +58,77 @@ pub struct Outputs {
     pub p: [f64; 12],
     pub bearings: BearingReactions,
 }
+
+impl Outputs {
+    /// The first output that is not a finite number, by its FMI name: finite parameters
+    /// and states can still overflow a product (a damping force at an absurd speed), and
+    /// an importer must never read an infinity from a step that answered OK.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        const HELIX: [[&str; 9]; 2] = [
+            [
+                "mesh.left.F",
+                "mesh.left.Fy",
+                "mesh.left.Fz",
+                "F_st",
+                "mesh.left.Kv",
+                "mesh.left.delta",
+                "mesh.left.deltaDot",
+                "mesh.left.dte",
+                "mesh.left.k",
+            ],
+            [
+                "mesh.right.F",
+                "mesh.right.Fy",
+                "mesh.right.Fz",
+                "F_st",
+                "mesh.right.Kv",
+                "mesh.right.delta",
+                "mesh.right.deltaDot",
+                "mesh.right.dte",
+                "mesh.right.k",
+            ],
+        ];
+        for (names, m) in HELIX.iter().zip(&self.mesh) {
+            let values = [
+                m.force,
+                m.force_y,
+                m.force_z,
+                m.static_force,
+                m.dynamic_factor,
+                m.deflection,
+                m.deflection_rate,
+                m.dte,
+                m.stiffness,
+            ];
+            if let Some((name, v)) = names.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+                return Some((name, v));
+            }
+        }
+        let b = &self.bearings;
+        let scalars = [
+            ("mesh.Fy", self.force_y_total),
+            ("mesh.Fz", self.force_z_net),
+            ("pinion.w", self.pinion_speed),
+            ("pinion.phi", self.pinion_angle),
+            ("gear.w", self.gear_speed),
+            ("gear.phi", self.gear_angle),
+        ];
+        let arrays: [(&'static str, &[f64]); 7] = [
+            ("a coordinate", &self.coordinates),
+            ("a velocity", &self.velocities),
+            ("p[k]", &self.p),
+            ("a pinion radial bearing reaction", &b.pinion_fy),
+            ("a pinion axial support reaction", &b.pinion_fz),
+            ("a gear radial bearing reaction", &b.gear_fy),
+            ("a gear axial support reaction", &b.gear_fz),
+        ];
+        scalars
+            .into_iter()
+            .find(|(_, v)| !v.is_finite())
+            .or_else(|| {
+                arrays.into_iter().find_map(|(name, values)| {
+                    values.iter().find(|v| !v.is_finite()).map(|&v| (name, v))
+                })
+            })
+    }
+}
