@@ -19,7 +19,7 @@ struct Case {
     call: f64,
 }
 
-const CASES: [Case; 3] = [
+const CASES: [Case; 4] = [
     Case {
         name: "paper_5000rpm",
         rpm: 5000.0,
@@ -34,6 +34,13 @@ const CASES: [Case; 3] = [
         name: "paper_5000rpm_fmu_steps_1e-5",
         rpm: 5000.0,
         call: 1e-5,
+    },
+    // Shorter than the solver's natural step (about 9 us here): served from the
+    // continuous extension of one step taken ahead.
+    Case {
+        name: "paper_5000rpm_fmu_steps_1e-6",
+        rpm: 5000.0,
+        call: 1e-6,
     },
 ];
 

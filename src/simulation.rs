@@ -4,7 +4,7 @@
 use crate::model::{
     GearModel, GearSystem, Geometry, Outputs, ParamError, Params, TorqueRamp, Torques, N_STATES,
 };
-use crate::solver::{Event, Integrator, Settings, SolverState};
+use crate::solver::{DensePolynomial, Event, Integrator, Settings, SolverState};
 
 mod continuation;
 
@@ -129,6 +129,20 @@ pub struct Simulation {
     inputs: TorqueRamp,
     /// Fingerprint of the parameters, stored in saved states.
     params_hash: u64,
+    /// A communication step shorter than the solver's natural step is served from the
+    /// continuous extension of one natural step taken past it, so that many short calls
+    /// cost what one long call costs; the integrator is then ahead of `time()`.
+    lookahead: Option<Lookahead>,
+}
+
+/// The integrator has stepped past the simulation's time: the state at that time comes
+/// from the last step's continuous extension, and the contact changes it located beyond
+/// that time are reported when the simulation reaches them.
+#[derive(Clone, Debug)]
+struct Lookahead {
+    time: f64,
+    step: DensePolynomial<N_STATES>,
+    pending: Vec<ContactEvent>,
 }
 
 /// The smallest step the controller may take, in units of 1 / w_n: a step this short
@@ -178,11 +192,34 @@ impl Simulation {
             integrator,
             inputs,
             params_hash,
+            lookahead: None,
         })
     }
 
     pub fn time(&self) -> f64 {
-        self.integrator.time()
+        match &self.lookahead {
+            Some(ahead) => ahead.time,
+            None => self.integrator.time(),
+        }
+    }
+
+    /// Brings the integrator back to `time()` (from the continuous extension) before the
+    /// inputs change: what it computed past that time assumed the old inputs.
+    fn settle_lookahead(&mut self) {
+        let Some(ahead) = self.lookahead.take() else {
+            return;
+        };
+        let previous = self.integrator.state();
+        let state = SolverState {
+            t: ahead.time,
+            y: ahead.step.eval(ahead.time, N_STATES),
+            dydt: None,
+            event_signs: None,
+            events_here: 0,
+            ..previous
+        };
+        // A state built from finite accepted data is always usable.
+        let _ = self.integrator.set_state(&state);
     }
 
     pub fn params(&self) -> &Params {
@@ -213,6 +250,7 @@ impl Simulation {
         if unchanged {
             return Ok(());
         }
+        self.settle_lookahead();
         self.inputs = TorqueRamp {
             t0: self.time(),
             ..TorqueRamp::constant(torques)
@@ -226,6 +264,14 @@ impl Simulation {
     /// at their ramped values, after which the rates are cleared.
     pub fn set_torque_rates(&mut self, rates: Torques) -> Result<(), SimError> {
         check_torques(rates, RATE_NAMES)?;
+        let no_ramp = Torques {
+            motor: 0.0,
+            load: 0.0,
+        };
+        if rates == no_ramp && self.inputs.rate == no_ramp {
+            return Ok(());
+        }
+        self.settle_lookahead();
         let t = self.time();
         self.inputs = TorqueRamp {
             t0: t,
@@ -253,11 +299,69 @@ impl Simulation {
                 ),
             });
         }
+        let call = t_end - self.time();
+        let mut events = Vec::new();
+        if let Some(ahead) = &mut self.lookahead {
+            let reached = t_end.min(self.integrator.time());
+            ahead.pending.retain(|e| {
+                let due = e.time <= reached;
+                if due {
+                    events.push(*e);
+                }
+                !due
+            });
+            if t_end <= self.integrator.time() {
+                ahead.time = t_end;
+                return Ok(events);
+            }
+            // Past the step taken ahead: its end is an ordinary accepted state.
+            self.lookahead = None;
+        }
         let sys = GearSystem {
             model: &self.model,
             inputs: self.inputs,
         };
-        let mut events = Vec::new();
+        let ramped = self.inputs.rate.motor != 0.0 || self.inputs.rate.load != 0.0;
+        let natural = self.integrator.step_size();
+        // Only calls well below the natural step are served ahead: for calls about as long
+        // as a step, stepping exactly to each end costs less than a step ahead per call.
+        let short =
+            natural > 0.0 && call < 0.5 * natural && t_end - self.integrator.time() < natural;
+        if short && !ramped {
+            let before = self.integrator.clone();
+            let mut ahead_events = Vec::new();
+            let mut record =
+                |e: &Event, _: &[f64; N_STATES]| ahead_events.push(ContactEvent::from_solver(e));
+            let target = self.integrator.time() + natural;
+            let stepped = self.integrator.advance_to(&sys, target, &mut record);
+            let step = self.integrator.dense_polynomial();
+            match (stepped, step) {
+                (Ok(()), Some(step)) if step.span().0 <= t_end && t_end <= target => {
+                    let (due, pending): (Vec<_>, Vec<_>) =
+                        ahead_events.into_iter().partition(|e| e.time <= t_end);
+                    events.extend(due);
+                    self.lookahead = Some(Lookahead {
+                        time: t_end,
+                        step,
+                        pending,
+                    });
+                    return Ok(events);
+                }
+                // A rejected attempt split the step, or it failed: integrate exactly from
+                // where the call began, with the step size the attempt learned.
+                _ => {
+                    let learned = self.integrator.step_size();
+                    self.integrator = before;
+                    let state = SolverState {
+                        h: learned,
+                        ..self.integrator.state()
+                    };
+                    if self.integrator.set_state(&state).is_err() {
+                        unreachable!("a state of this integrator with a step it proposed");
+                    }
+                }
+            }
+        }
         let mut record = |e: &Event, _: &[f64; N_STATES]| events.push(ContactEvent::from_solver(e));
         self.integrator
             .advance_to(&sys, t_end, &mut record)
@@ -279,12 +383,15 @@ impl Simulation {
     /// All outputs of MODEL.md section 7 at the current time.
     pub fn outputs(&self) -> Outputs {
         self.model
-            .outputs(self.time(), self.integrator.y(), self.torques())
+            .outputs(self.time(), &self.state(), self.torques())
     }
 
     /// The 24 states now (coordinates then velocities, SI).
     pub fn state(&self) -> [f64; 24] {
-        *self.integrator.y()
+        match &self.lookahead {
+            Some(ahead) => ahead.step.eval(ahead.time, N_STATES),
+            None => *self.integrator.y(),
+        }
     }
 
     pub fn stats(&self) -> Stats {
@@ -311,6 +418,24 @@ impl Simulation {
         }
         out.extend_from_slice(&(solver.len() as u32).to_le_bytes());
         out.extend_from_slice(&solver);
+        // The step taken ahead, if any: the time served, the step's continuous extension
+        // and the contact changes located beyond that time.
+        let words = |out: &mut Vec<u8>, v: f64| out.extend_from_slice(&v.to_bits().to_le_bytes());
+        match &self.lookahead {
+            None => out.push(0),
+            Some(ahead) => {
+                out.push(1);
+                words(&mut out, ahead.time);
+                for w in ahead.step.to_words() {
+                    words(&mut out, w);
+                }
+                out.extend_from_slice(&(ahead.pending.len() as u32).to_le_bytes());
+                for e in &ahead.pending {
+                    words(&mut out, e.time);
+                    out.extend_from_slice(&[e.helix as u8, (e.from + 1) as u8, (e.to + 1) as u8]);
+                }
+            }
+        }
         out
     }
 
@@ -343,17 +468,21 @@ impl Simulation {
             return bad(format!("saved torque input {v} is not finite"));
         }
         let len = u32::from_le_bytes(bytes[HEADER - 4..HEADER].try_into().unwrap()) as usize;
-        if bytes.len() != HEADER + len {
+        if bytes.len() < HEADER + len + 1 {
             return bad(format!(
-                "saved state is {} bytes long, its header says {}",
+                "saved state is {} bytes long, its header says at least {}",
                 bytes.len(),
-                HEADER + len
+                HEADER + len + 1
             ));
         }
-        let solver = SolverState::from_bytes(&bytes[HEADER..]).map_err(SimError::State)?;
+        let solver =
+            SolverState::from_bytes(&bytes[HEADER..HEADER + len]).map_err(SimError::State)?;
+        let lookahead =
+            read_lookahead(&bytes[HEADER + len..], solver.t).map_err(SimError::State)?;
         self.integrator
             .set_state(&solver)
             .map_err(|e| SimError::State(e.to_string()))?;
+        self.lookahead = lookahead;
         self.inputs = TorqueRamp {
             t0,
             start: Torques { motor, load },
@@ -367,9 +496,62 @@ impl Simulation {
 }
 
 const MAGIC: [u8; 8] = *b"DHG-SIM\0";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 /// Magic, version, parameter fingerprint, five f64 of the torque ramp, solver length.
 const HEADER: usize = 8 + 4 + 8 + 5 * 8 + 4;
+
+/// The tail of a saved state: 0, or 1 and the step taken ahead (see `save`). The
+/// extension must cover the time served, which lies before the integrator's `t_ahead`.
+fn read_lookahead(bytes: &[u8], t_ahead: f64) -> Result<Option<Lookahead>, String> {
+    let word = |k: usize| -> Result<f64, String> {
+        let b = bytes
+            .get(1 + 8 * k..9 + 8 * k)
+            .ok_or_else(|| "saved state truncated in its step ahead".to_owned())?;
+        Ok(f64::from_bits(u64::from_le_bytes(b.try_into().unwrap())))
+    };
+    match bytes.first() {
+        Some(0) if bytes.len() == 1 => return Ok(None),
+        Some(1) => {}
+        _ => return Err("saved state has a malformed tail".into()),
+    }
+    let time = word(0)?;
+    let words = DensePolynomial::<N_STATES>::WORDS;
+    let values = (1..=words).map(word).collect::<Result<Vec<_>, _>>()?;
+    let step = DensePolynomial::from_words(&values)
+        .ok_or_else(|| "saved step ahead is not finite".to_owned())?;
+    let (t0, _) = step.span();
+    if !(time.is_finite() && t0 <= time && time <= t_ahead) {
+        return Err(format!("saved time {time} lies outside its step ahead"));
+    }
+    let at = 1 + 8 * (1 + words);
+    let count = bytes
+        .get(at..at + 4)
+        .map(|b| u32::from_le_bytes(b.try_into().unwrap()) as usize)
+        .ok_or_else(|| "saved state truncated in its step ahead".to_owned())?;
+    const EVENT: usize = 8 + 3;
+    if bytes.len() != at + 4 + count * EVENT {
+        return Err("saved state has a malformed list of pending contact changes".into());
+    }
+    let mut pending = Vec::with_capacity(count);
+    for chunk in bytes[at + 4..].chunks_exact(EVENT) {
+        let time = f64::from_bits(u64::from_le_bytes(chunk[..8].try_into().unwrap()));
+        let [helix, from, to] = [chunk[8], chunk[9], chunk[10]];
+        if !time.is_finite() || helix > 1 || from > 2 || to > 2 {
+            return Err("saved pending contact change is malformed".into());
+        }
+        pending.push(ContactEvent {
+            time,
+            helix: helix as usize,
+            from: i32::from(from) - 1,
+            to: i32::from(to) - 1,
+        });
+    }
+    Ok(Some(Lookahead {
+        time,
+        step,
+        pending,
+    }))
+}
 
 /// Input names of the motor and load torques, and of their rates.
 const TORQUE_NAMES: [&str; 2] = ["motorTorque", "loadTorque"];

@@ -28,7 +28,8 @@ impl Simulation {
         let pinion_shift = new_speed - old_speed;
         let gear_shift = new_speed * model.geometry().ratio() - old_speed * old_geometry.ratio();
 
-        let mut y: [f64; N_STATES] = *self.integrator.y();
+        // The state at the simulation's time, also when the integrator stepped ahead.
+        let mut y: [f64; N_STATES] = self.state();
         for half in 0..2 {
             y[N_DOF + PINION[half] + ROTATION] += pinion_shift;
             y[N_DOF + GEAR[half] + ROTATION] += gear_shift;
@@ -65,6 +66,7 @@ impl Simulation {
             integrator,
             inputs: self.inputs,
             params_hash,
+            lookahead: None,
         })
     }
 }

@@ -64,6 +64,7 @@ impl<const N: usize> StepData<'_, N> {
 }
 
 /// The continuous extension of one step, with the coefficients of its first components.
+#[derive(Clone, Debug, PartialEq)]
 pub struct DensePolynomial<const N: usize> {
     t0: f64,
     h: f64,
@@ -72,6 +73,44 @@ pub struct DensePolynomial<const N: usize> {
 }
 
 impl<const N: usize> DensePolynomial<N> {
+    /// Number of f64 words of `to_words`.
+    pub const WORDS: usize = 2 + 5 * N;
+
+    /// The step it covers: (start, length).
+    pub fn span(&self) -> (f64, f64) {
+        (self.t0, self.h)
+    }
+
+    /// Its exact f64 contents (start, length, y0, coefficients), for saved states.
+    pub fn to_words(&self) -> Vec<f64> {
+        let mut w = Vec::with_capacity(Self::WORDS);
+        w.push(self.t0);
+        w.push(self.h);
+        w.extend_from_slice(&self.y0);
+        for c in &self.coeffs {
+            w.extend_from_slice(c);
+        }
+        w
+    }
+
+    /// The inverse of `to_words`; `None` for a wrong length or non-finite words.
+    pub fn from_words(w: &[f64]) -> Option<Self> {
+        if w.len() != Self::WORDS || !w.iter().all(|v| v.is_finite()) || !(w[1] > 0.0) {
+            return None;
+        }
+        let mut p = DensePolynomial {
+            t0: w[0],
+            h: w[1],
+            y0: [0.0; N],
+            coeffs: [[0.0; 4]; N],
+        };
+        p.y0.copy_from_slice(&w[2..2 + N]);
+        for (i, c) in p.coeffs.iter_mut().enumerate() {
+            c.copy_from_slice(&w[2 + N + 4 * i..2 + N + 4 * i + 4]);
+        }
+        Some(p)
+    }
+
     /// The first `n` components at `t` (n at most the `n` it was built with), as
     /// `StepData::eval`; the others are zero. Inlined so that `n`, a constant of the
     /// system, fixes the loop at compile time.

@@ -2,7 +2,7 @@
 //! times and at located events.
 
 use super::control::Controller;
-use super::dense::StepData;
+use super::dense::{DensePolynomial, StepData};
 use super::event_steps::Located;
 use super::events::Event;
 use super::state::{SolverState, Stats};
@@ -170,6 +170,16 @@ impl<const N: usize> Integrator<N> {
         Some(
             self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f)
                 .eval(t),
+        )
+    }
+
+    /// The continuous extension of the last accepted step, all components (`None` when
+    /// there is no such step, after `set_state`).
+    pub fn dense_polynomial(&self) -> Option<DensePolynomial<N>> {
+        let (t0, h) = self.last_step?;
+        Some(
+            self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f)
+                .polynomial(N),
         )
     }
 

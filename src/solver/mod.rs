@@ -21,6 +21,7 @@ mod state;
 mod tableau;
 
 pub use control::Controller;
+pub use dense::DensePolynomial;
 pub use events::Event;
 pub use integrator::Integrator;
 pub use state::{SolverState, Stats};
