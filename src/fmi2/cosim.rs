@@ -75,14 +75,17 @@ pub unsafe extern "C" fn fmi2DoStep(
             let Some(simulation) = instance.simulation.as_mut() else {
                 return refuse(instance, F, "no simulation (not initialized)");
             };
-            let result = simulation.advance_to(t + h);
+            // t matches the FMU's time only to the tolerance, so at large times t + h can
+            // fall short of it (h below the resolution of t): the step then ends where the
+            // FMU already is.
+            let result = simulation.advance_to((t + h).max(now));
             instance.rates = Torques {
                 motor: 0.0,
                 load: 0.0,
             };
             match result {
                 Ok(events) => {
-                    instance.last_successful_time = t + h;
+                    instance.last_successful_time = (t + h).max(now);
                     for event in &events {
                         log_event(instance, event);
                     }
