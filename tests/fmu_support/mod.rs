@@ -101,6 +101,30 @@ unsafe extern "C" fn capture(
     format: raw::fmi2String,
     argument: *const c_char,
 ) {
+    let [instance, category, format, message] =
+        unsafe { log_texts(instance, category, format, argument) };
+    let host = unsafe { &*(environment as *const Host) };
+    host.log.lock().unwrap().push(LogLine {
+        environment: environment as usize,
+        instance,
+        status,
+        category,
+        format,
+        message,
+    });
+}
+
+/// The texts of one logger call: instance name, category, format, and the message (the
+/// argument when the format is "%s", else the format itself); NULL reads as "<NULL>".
+///
+/// # Safety
+/// Each pointer is NULL or a NUL-terminated string, as the FMU passes them.
+pub unsafe fn log_texts(
+    instance: *const c_char,
+    category: *const c_char,
+    format: *const c_char,
+    argument: *const c_char,
+) -> [String; 4] {
     let text = |p: *const c_char| {
         if p.is_null() {
             "<NULL>".to_owned()
@@ -114,15 +138,7 @@ unsafe extern "C" fn capture(
     } else {
         format.clone()
     };
-    let host = unsafe { &*(environment as *const Host) };
-    host.log.lock().unwrap().push(LogLine {
-        environment: environment as usize,
-        instance: text(instance),
-        status,
-        category: text(category),
-        format,
-        message,
-    });
+    [text(instance), text(category), format, message]
 }
 
 pub struct Raw {

@@ -2,7 +2,6 @@
 //! sends, so that the harness can check each error reached the logger.
 
 use fmi_sys::fmi2 as h;
-use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::sync::Mutex;
 
@@ -31,24 +30,13 @@ unsafe extern "C" fn record(
     format: h::fmi2String,
     argument: *const c_char,
 ) {
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            "<NULL>".to_owned()
-        } else {
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
-    let format = text(format);
-    let message = if format == "%s" {
-        text(argument)
-    } else {
-        format.clone()
-    };
+    let [instance, category, format, message] =
+        unsafe { crate::fmu_support::log_texts(instance, category, format, argument) };
     let host = unsafe { &*(environment as *const Host) };
     host.log.lock().unwrap().push(Logged {
-        instance: text(instance),
+        instance,
         status,
-        category: text(category),
+        category,
         format,
         message,
     });
