@@ -352,13 +352,7 @@ impl Simulation {
                 _ => {
                     let learned = self.integrator.step_size();
                     self.integrator = before;
-                    let state = SolverState {
-                        h: learned,
-                        ..self.integrator.state()
-                    };
-                    if self.integrator.set_state(&state).is_err() {
-                        unreachable!("a state of this integrator with a step it proposed");
-                    }
+                    self.integrator.propose_step(learned);
                 }
             }
         }

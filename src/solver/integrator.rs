@@ -125,6 +125,14 @@ impl<const N: usize> Integrator<N> {
         self.h
     }
 
+    /// Takes `h` as the next natural step when it is a usable one (finite, > 0): what an
+    /// attempt that was undone had learned about the step size.
+    pub fn propose_step(&mut self, h: f64) {
+        if h.is_finite() && h > 0.0 {
+            self.h = h;
+        }
+    }
+
     /// To be called when the system's right-hand side changed (new inputs): the stored
     /// derivative is evaluated again at the next advance.
     pub fn system_changed(&mut self) {
