@@ -8,7 +8,7 @@
 //! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
 //! build still computes the same trajectory.
 
-use double_helical_gear::model::{Params, Torques};
+use double_helical_gear::model::{ContactLaw, Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use std::f64::consts::PI;
 
@@ -17,31 +17,32 @@ struct Case {
     rpm: f64,
     /// Length of one `advance_to` (s), as an importer's communication step.
     call: f64,
+    law: ContactLaw,
+    /// Fraction of the paper's torques.
+    load: f64,
 }
 
-const CASES: [Case; 4] = [
+const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f64) -> Case {
     Case {
-        name: "paper_5000rpm",
-        rpm: 5000.0,
-        call: 1e-3,
-    },
-    Case {
-        name: "contact_loss_6700rpm",
-        rpm: 6700.0,
-        call: 1e-3,
-    },
-    Case {
-        name: "paper_5000rpm_fmu_steps_1e-5",
-        rpm: 5000.0,
-        call: 1e-5,
-    },
+        name,
+        rpm,
+        call,
+        law,
+        load,
+    }
+}
+
+const CASES: [Case; 7] = [
+    case("paper_5000rpm", 5000.0, 1e-3, ContactLaw::Paper, 1.0),
+    case("contact_loss_6700rpm", 6700.0, 1e-3, ContactLaw::Paper, 1.0),
+    case("contact_loss_6700rpm_kelvinVoigt", 6700.0, 1e-3, ContactLaw::KelvinVoigt, 1.0),
+    case("contact_loss_6700rpm_noTension", 6700.0, 1e-3, ContactLaw::NoTension, 1.0),
+    // Light-load rattle: 1/30 of the paper's torques at 700 rad/s.
+    case("rattle_6685rpm", 700.0 * 30.0 / PI, 1e-3, ContactLaw::KelvinVoigt, 1.0 / 30.0),
+    case("paper_5000rpm_fmu_steps_1e-5", 5000.0, 1e-5, ContactLaw::Paper, 1.0),
     // Shorter than the solver's natural step (about 9 us here): served from the
     // continuous extension of one step taken ahead.
-    Case {
-        name: "paper_5000rpm_fmu_steps_1e-6",
-        rpm: 5000.0,
-        call: 1e-6,
-    },
+    case("paper_5000rpm_fmu_steps_1e-6", 5000.0, 1e-6, ContactLaw::Paper, 1.0),
 ];
 
 fn cpu_seconds() -> f64 {
@@ -74,14 +75,19 @@ fn main() {
     for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
+            contact_law: case.law,
             ..Params::default()
+        };
+        let torques = Torques {
+            motor: 300.0 * case.load,
+            load: 900.0 * case.load,
         };
         let teeth = params.z_p as f64;
         let options = SolverOptions {
             rtol,
             ..SolverOptions::default()
         };
-        let mut sim = Simulation::new(params, options, Torques::default(), 0.0)
+        let mut sim = Simulation::new(params, options, torques, 0.0)
             .unwrap_or_else(|e| panic!("{}: {e}", case.name));
         let calls = (sim_seconds / case.call).round() as u64;
         let start = cpu_seconds();

@@ -248,7 +248,7 @@ def main(argv=None):
     # not alias the mesh frequency into a false envelope.
     parser.add_argument("--step", type=float, default=2e-5, help="communication step (s)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help="set an FMU parameter, e.g. --set dampingInBacklash=false (repeatable)")
+                        help="set an FMU parameter, e.g. --set contactLaw=3 (noTension; repeatable)")
     args = parser.parse_args(argv)
     parameters = dict(item.split("=", 1) for item in args.set if "=" in item)
     if len(parameters) != len(args.set):

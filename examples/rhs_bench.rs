@@ -16,11 +16,8 @@ use std::time::Instant;
 fn bench_rhs(params: Params, n: usize) -> f64 {
     let model = GearModel::new(params).unwrap();
     let t = Torques::default();
-    let sys = GearSystem {
-        model: &model,
-        inputs: TorqueRamp::constant(t),
-    };
     let mut y = model.initial_state(t).unwrap();
+    let sys = GearSystem::new(&model, TorqueRamp::constant(t), 0.0, &y);
     let mut dy = [0.0; 24];
     let h = 1e-7;
     let mut time = 0.0;
@@ -60,12 +57,9 @@ fn bench_rhs(params: Params, n: usize) -> f64 {
 fn bench_events(params: Params, n: usize) -> f64 {
     let model = GearModel::new(params).unwrap();
     let t = Torques::default();
-    let sys = GearSystem {
-        model: &model,
-        inputs: TorqueRamp::constant(t),
-    };
     let y = model.initial_state(t).unwrap();
-    let mut g = [0.0; 4];
+    let sys = GearSystem::new(&model, TorqueRamp::constant(t), 0.0, &y);
+    let mut g = [0.0; 6];
     let start = Instant::now();
     for k in 0..n {
         sys.events(black_box(k as f64 * 1e-7), black_box(&y), &mut g);

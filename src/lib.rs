@@ -9,6 +9,7 @@
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
 //!   [`simulation`].
 
+pub mod codec;
 pub mod fmi2;
 pub mod model;
 pub mod simulation;

@@ -96,13 +96,10 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
         max_steps_per_call: 0,
     };
     let mut integ = Integrator::new(settings, t0, y0).unwrap();
-    let sys = GearSystem {
-        model: &m,
-        inputs: TorqueRamp::constant(t),
-    };
+    let mut sys = GearSystem::new(&m, TorqueRamp::constant(t), t0, &y0);
     let period = 2.0 * PI / w_h;
     integ
-        .advance_to(&sys, t0 + settle * period, &mut |_, _| {})
+        .advance_to(&mut sys, t0 + settle * period, &mut |_, _| {})
         .unwrap();
     let (mut x_min, mut x_max, mut separations) = (f64::INFINITY, f64::NEG_INFINITY, 0);
     let n = 20 * 64;
@@ -110,10 +107,10 @@ fn respond(r: &Reduced, w: f64, f_a: f64, from: Option<&Response>, settle: f64) 
     for k in 1..=n {
         integ
             .advance_to(
-                &sys,
+                &mut sys,
                 t1 + 20.0 * period * k as f64 / n as f64,
                 &mut |e, _| {
-                    if e.index % 2 == 0 && !e.rising {
+                    if e.index % 3 == 0 && !e.rising {
                         separations += 1;
                     }
                 },
@@ -211,17 +208,14 @@ fn each_helix_is_the_reduced_oscillator() {
         max_steps_per_call: 0,
     };
     let mut integ = Integrator::new(settings, 0.0, y0).unwrap();
-    let sys = GearSystem {
-        model: &m,
-        inputs: TorqueRamp::constant(t),
-    };
+    let mut sys = GearSystem::new(&m, TorqueRamp::constant(t), 0.0, &y0);
     let mut separations = 0;
     let mut worst: f64 = 0.0;
     let stride = 40;
     for (k, x_ref) in reference.iter().enumerate().skip(stride).step_by(stride) {
         let tau = k as f64 * (tau_end / (reference.len() - 1) as f64);
         integ
-            .advance_to(&sys, tau / r.omega_n, &mut |e, _| {
+            .advance_to(&mut sys, tau / r.omega_n, &mut |e, _| {
                 if e.index == 0 && !e.rising {
                     separations += 1;
                 }

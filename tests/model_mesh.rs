@@ -2,7 +2,7 @@
 //! formulas written out by hand, at arbitrary states; the torsional lock; the torque ramp.
 
 use double_helical_gear::model::{
-    mesh, GearModel, GearSystem, MeshPhase, Params, TorqueRamp, Torques, GEAR, PINION,
+    mesh, ContactLaw, GearModel, GearSystem, MeshPhase, Params, TorqueRamp, Torques, GEAR, PINION,
 };
 use double_helical_gear::solver::OdeSystem;
 
@@ -51,10 +51,13 @@ fn hand_mesh(p: &Params, i: usize, t: f64, y: &[f64; 24]) -> (f64, f64, f64, f64
     let rate = du * cb + s * (y[12 + pi + 1] - y[12 + gi + 1]) * sb - de;
     let f = mesh::dead_zone(delta, p.b_n);
     let c = 2.0 * p.zeta_m * (k * g.m_e).sqrt();
-    let force = if p.damping_in_backlash || delta.abs() > p.b_n {
-        k * f + c * rate
-    } else {
-        0.0
+    let kelvin_voigt = k * f + c * rate;
+    let force = match p.contact_law {
+        ContactLaw::Paper => kelvin_voigt,
+        _ if delta.abs() <= p.b_n => 0.0,
+        ContactLaw::KelvinVoigt => kelvin_voigt,
+        ContactLaw::NoTension if delta > p.b_n => kelvin_voigt.max(0.0),
+        ContactLaw::NoTension => kelvin_voigt.min(0.0),
     };
     (k, delta, rate, u, force)
 }
@@ -91,7 +94,11 @@ fn mesh_formulas_at_arbitrary_states() {
             ..d.clone()
         },
         Params {
-            damping_in_backlash: false,
+            contact_law: ContactLaw::KelvinVoigt,
+            ..d.clone()
+        },
+        Params {
+            contact_law: ContactLaw::NoTension,
             ..d.clone()
         },
         Params {
@@ -141,15 +148,27 @@ fn mesh_formulas_at_arbitrary_states() {
                 [o.mesh[0].contact, o.mesh[1].contact]
             );
             // Events are the deflections against the backlash.
-            let sys = GearSystem {
-                model: &m,
-                inputs: TorqueRamp::constant(tq),
-            };
-            let mut g = [0.0; 4];
+            let sys = GearSystem::new(&m, TorqueRamp::constant(tq), t, &y);
+            let mut g = [0.0; 6];
             sys.events(t, &y, &mut g);
             assert_eq!(g[0], o.mesh[0].deflection - p.b_n);
             assert_eq!(g[1], o.mesh[0].deflection + p.b_n);
-            assert_eq!(g[3], o.mesh[1].deflection + p.b_n);
+            assert_eq!(g[3], o.mesh[1].deflection - p.b_n);
+            assert_eq!(g[4], o.mesh[1].deflection + p.b_n);
+            // The third function of a helix is its contact force under noTension.
+            for i in 0..2 {
+                let delta = o.mesh[i].deflection;
+                if p.contact_law == ContactLaw::NoTension && delta.abs() > p.b_n {
+                    // Pushing: the force itself; released: a pull, never applied.
+                    if o.mesh[i].force != 0.0 {
+                        assert_eq!(g[3 * i + 2], o.mesh[i].force);
+                    } else {
+                        assert!(g[3 * i + 2] * delta.signum() <= 0.0, "{}", g[3 * i + 2]);
+                    }
+                } else {
+                    assert_eq!(g[3 * i + 2], 1.0);
+                }
+            }
             // Means, coordinates, dimensionless form, bearing reactions.
             assert_eq!(o.pinion_speed, 0.5 * (y[14] + y[17]));
             assert_eq!(o.gear_angle, 0.5 * (y[8] + y[11]));
@@ -182,14 +201,14 @@ fn mesh_formulas_at_arbitrary_states() {
 }
 
 #[test]
-fn damping_in_backlash_switch() {
+fn contact_laws_in_backlash() {
     // Teeth separated (|delta| < b_n) but closing: the paper's form keeps the damper.
     let d = Params::default();
     let mut y = [0.0; 24];
     y[12] = 0.3; // pinion half l moving towards the gear
     let on = GearModel::new(d.clone()).unwrap();
     let off = GearModel::new(Params {
-        damping_in_backlash: false,
+        contact_law: ContactLaw::KelvinVoigt,
         ..d.clone()
     })
     .unwrap();
@@ -258,10 +277,7 @@ fn torque_ramp() {
     // The system sees the ramp: a higher motor torque accelerates the pinion more.
     let m = GearModel::new(Params::default()).unwrap();
     let y = m.initial_state(Torques::default()).unwrap();
-    let s = GearSystem {
-        model: &m,
-        inputs: r,
-    };
+    let s = GearSystem::new(&m, r, 1.0, &y);
     let (mut d1, mut d2) = ([0.0; 24], [0.0; 24]);
     s.rhs(1.0, &y, &mut d1);
     s.rhs(3.0, &y, &mut d2);

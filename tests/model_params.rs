@@ -38,7 +38,7 @@ fn defaults_are_the_papers() {
         (0.0, 0.0, 0.0, 0.0)
     );
     assert_eq!(p.mesh_phase, MeshPhase::Angle);
-    assert!(p.damping_in_backlash);
+    assert_eq!(p.contact_law, double_helical_gear::model::ContactLaw::Paper);
     assert!(!p.torsional_only);
     assert_eq!(p.initial_state, InitialState::Equilibrium);
     assert_eq!(p.validate(), Ok(()));

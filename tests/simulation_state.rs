@@ -62,7 +62,7 @@ fn foreign_truncated_and_non_finite_buffers_are_refused_and_change_nothing() {
         Err(SimError::State(m)) => assert!(m.contains(what), "expected '{what}' in '{m}'"),
         other => panic!("expected a State error containing '{what}', got {other:?}"),
     };
-    refuse(&mut sim, &saved[..saved.len() - 1], "bytes long");
+    refuse(&mut sim, &saved[..saved.len() - 1], "truncated");
     refuse(&mut sim, &saved[..30], "truncated");
     refuse(&mut sim, b"", "magic");
     refuse(
@@ -77,10 +77,10 @@ fn foreign_truncated_and_non_finite_buffers_are_refused_and_change_nothing() {
     let mut nan_torque = saved.clone();
     nan_torque[28..36].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
     refuse(&mut sim, &nan_torque, "not finite");
-    // A state of the integrator: y[0], after the simulation's 64-byte header, the
+    // A state of the integrator: y[0], after the simulation's 66-byte header, the
     // integrator's magic, version, N, t, h and controller memory.
     let mut nan_state = saved.clone();
-    let y0 = 64 + 16 + 24;
+    let y0 = 66 + 16 + 24;
     nan_state[y0..y0 + 8].copy_from_slice(&f64::INFINITY.to_bits().to_le_bytes());
     refuse(&mut sim, &nan_state, "state 0 is inf");
     // A simulation with other parameters.
@@ -278,9 +278,9 @@ fn contact_loss_at_6700_rpm_is_reported_as_pairs_of_changes_per_helix() {
     let mut contact = [1, 1];
     for e in &events {
         assert!(e.helix < 2);
-        assert_eq!(e.from, contact[e.helix], "{e:?}");
-        assert_eq!((e.from - e.to).abs(), 1, "{e:?}");
-        contact[e.helix] = e.to;
+        assert_eq!(e.from.contact(), contact[e.helix], "{e:?}");
+        assert_eq!((e.from.contact() - e.to.contact()).abs(), 1, "{e:?}");
+        contact[e.helix] = e.to.contact();
     }
     let mut times: Vec<f64> = events.iter().map(|e| e.time).collect();
     times.dedup();

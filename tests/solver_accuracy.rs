@@ -58,14 +58,14 @@ fn scaled_diff(a: &[f64; 2], b: &[f64; 2]) -> f64 {
 /// and one call per step ends each step on the grid): (global error at the step ends,
 /// local error of the step ends, local error of the dense output at the quarter points).
 fn fixed_step_errors(h: f64, t_end: f64) -> (f64, f64, f64) {
-    let sys = Oscillator { w: W };
+    let mut sys = Oscillator { w: W };
     let mut ode = integrator(0.1, h);
     let n = (t_end / h).round() as usize;
     let (mut global, mut local, mut dense) = (0.0f64, 0.0f64, 0.0f64);
     for k in 1..=n {
         let (t0, y0) = (ode.time(), *ode.y());
         let t1 = k as f64 * h;
-        ode.advance_to(&sys, t1, &mut |_, _| {}).unwrap();
+        ode.advance_to(&mut sys, t1, &mut |_, _| {}).unwrap();
         global = global.max(scaled_error(ode.y(), t1));
         local = local.max(scaled_diff(ode.y(), &flow(&y0, t1 - t0)));
         for q in [0.25, 0.5, 0.75] {
@@ -105,12 +105,12 @@ fn fifth_order_at_the_nodes_fourth_order_dense_output() {
 
 #[test]
 fn global_error_follows_the_tolerance() {
-    let sys = Oscillator { w: W };
+    let mut sys = Oscillator { w: W };
     let t_end = 0.2; // 10 periods
     let mut errors = Vec::new();
     for rtol in [1e-5, 1e-7, 1e-9] {
         let mut ode = integrator(rtol, 0.0);
-        ode.advance_to(&sys, t_end, &mut |_, _| {}).unwrap();
+        ode.advance_to(&mut sys, t_end, &mut |_, _| {}).unwrap();
         let err = scaled_error(ode.y(), t_end);
         // Ten periods of steps whose local error is at most rtol each.
         assert!(err < 20.0 * rtol, "rtol {rtol}: error {err}");
@@ -126,15 +126,15 @@ fn global_error_follows_the_tolerance() {
 
 #[test]
 fn arrives_exactly_and_keeps_its_natural_step() {
-    let sys = Oscillator { w: W };
+    let mut sys = Oscillator { w: W };
     let mut ode = integrator(1e-6, 0.0);
     let t1 = 0.1 + 0.2; // not representable: 0.30000000000000004
-    ode.advance_to(&sys, t1, &mut |_, _| {}).unwrap();
+    ode.advance_to(&mut sys, t1, &mut |_, _| {}).unwrap();
     assert_eq!(ode.time().to_bits(), t1.to_bits());
     let natural = ode.step_size();
     // A sliver of a step: 1/1000 of the natural step.
     let t2 = t1 + natural * 1e-3;
-    ode.advance_to(&sys, t2, &mut |_, _| {}).unwrap();
+    ode.advance_to(&mut sys, t2, &mut |_, _| {}).unwrap();
     assert_eq!(ode.time().to_bits(), t2.to_bits());
     assert_eq!(
         ode.step_size(),
@@ -148,25 +148,25 @@ fn arrives_exactly_and_keeps_its_natural_step() {
     );
     // Asking for the present time is a no-op; asking for the past is refused.
     let before = ode.state();
-    ode.advance_to(&sys, t2, &mut |_, _| {}).unwrap();
+    ode.advance_to(&mut sys, t2, &mut |_, _| {}).unwrap();
     assert_eq!(ode.state(), before);
-    assert!(ode.advance_to(&sys, t2 - 1e-3, &mut |_, _| {}).is_err());
-    assert!(ode.advance_to(&sys, f64::NAN, &mut |_, _| {}).is_err());
+    assert!(ode.advance_to(&mut sys, t2 - 1e-3, &mut |_, _| {}).is_err());
+    assert!(ode.advance_to(&mut sys, f64::NAN, &mut |_, _| {}).is_err());
     assert_eq!(ode.state(), before);
 }
 
 #[test]
 fn many_small_calls_cost_and_match_one_long_call() {
-    let sys = Oscillator { w: W };
+    let mut sys = Oscillator { w: W };
     let rtol = 1e-6;
     let t_end = 0.5;
     let mut long = integrator(rtol, 0.0);
-    long.advance_to(&sys, t_end, &mut |_, _| {}).unwrap();
+    long.advance_to(&mut sys, t_end, &mut |_, _| {}).unwrap();
     let calls = 1000;
     let mut short = integrator(rtol, 0.0);
     for k in 1..=calls {
         short
-            .advance_to(&sys, t_end * k as f64 / calls as f64, &mut |_, _| {})
+            .advance_to(&mut sys, t_end * k as f64 / calls as f64, &mut |_, _| {})
             .unwrap();
     }
     assert_eq!(short.time(), t_end);
@@ -230,7 +230,7 @@ fn refuses_bad_settings_and_states() {
 
 #[test]
 fn stops_at_the_last_accepted_step_when_it_cannot_proceed() {
-    let sys = Oscillator { w: W };
+    let mut sys = Oscillator { w: W };
     // Too many steps: 5 attempts cannot cover 10 periods.
     let mut ode = Integrator::new(
         Settings {
@@ -241,7 +241,7 @@ fn stops_at_the_last_accepted_step_when_it_cannot_proceed() {
         [1.0, 0.0],
     )
     .unwrap();
-    let err = ode.advance_to(&sys, 0.2, &mut |_, _| {}).unwrap_err();
+    let err = ode.advance_to(&mut sys, 0.2, &mut |_, _| {}).unwrap_err();
     assert!(err.to_string().contains("5 step attempts"), "{err}");
     let t_stop = ode.time();
     assert!(t_stop > 0.0 && t_stop < 0.2);
@@ -260,7 +260,7 @@ fn stops_at_the_last_accepted_step_when_it_cannot_proceed() {
         [1.0, 0.0],
     )
     .unwrap();
-    let err = ode.advance_to(&sys, 0.2, &mut |_, _| {}).unwrap_err();
+    let err = ode.advance_to(&mut sys, 0.2, &mut |_, _| {}).unwrap_err();
     assert!(err.to_string().contains("below the minimum"), "{err}");
     assert_eq!(ode.time(), 0.0);
     assert_eq!(ode.y(), &[1.0, 0.0]);
@@ -286,7 +286,7 @@ fn a_diverging_solution_is_an_error_not_a_hang() {
         max_steps_per_call: 0,
     };
     let mut ode = Integrator::new(s, 0.0, [1.0]).unwrap();
-    let err = ode.advance_to(&Blowup, 2.0, &mut |_, _| {}).unwrap_err();
+    let err = ode.advance_to(&mut Blowup, 2.0, &mut |_, _| {}).unwrap_err();
     let t = ode.time();
     // The numerical pole lags the exact one slightly; the solver stops near it with
     // the last accepted, finite, huge state.

@@ -82,7 +82,7 @@ fn integrator(rtol: f64) -> Integrator<2> {
 }
 
 /// Runs to each of `stops` in turn, recording the events with the state the callback saw.
-fn run(sys: &DeadZone, rtol: f64, stops: &[f64]) -> (Integrator<2>, Vec<(Event, [f64; 2])>) {
+fn run(sys: &mut DeadZone, rtol: f64, stops: &[f64]) -> (Integrator<2>, Vec<(Event, [f64; 2])>) {
     let mut ode = integrator(rtol);
     let mut seen = Vec::new();
     for &t in stops {
@@ -96,7 +96,7 @@ fn run(sys: &DeadZone, rtol: f64, stops: &[f64]) -> (Integrator<2>, Vec<(Event, 
 fn locates_every_wall_contact_once_at_its_exact_time() {
     let t_end = 5.0 * (2.0 * PI + 4.0);
     let rtol = 1e-8;
-    let (ode, seen) = run(&SYS, rtol, &[t_end]);
+    let (ode, seen) = run(&mut SYS.clone(), rtol, &[t_end]);
     let exact = exact_events(t_end);
     assert_eq!(seen.len(), exact.len(), "{seen:?}");
     assert_eq!(ode.stats().events, exact.len() as u64);
@@ -139,12 +139,12 @@ fn locates_every_wall_contact_once_at_its_exact_time() {
 fn ending_steps_at_the_kinks_is_cheaper_than_stepping_across_at_the_same_accuracy() {
     let t_end = 5.0 * (2.0 * PI + 4.0);
     let rtol = 1e-8;
-    let (with, _) = run(&SYS, rtol, &[t_end]);
+    let (with, _) = run(&mut SYS.clone(), rtol, &[t_end]);
     let blind_sys = DeadZone {
         with_events: false,
         ..SYS
     };
-    let (blind, seen) = run(&blind_sys, rtol, &[t_end]);
+    let (blind, seen) = run(&mut blind_sys.clone(), rtol, &[t_end]);
     assert!(seen.is_empty());
     // After whole periods the oscillator is back at its start, x = 0, x' = v.
     let exact_x = 0.0;
@@ -178,7 +178,7 @@ fn ending_steps_at_the_kinks_is_cheaper_than_stepping_across_at_the_same_accurac
 #[test]
 fn call_boundaries_neither_lose_nor_repeat_events() {
     let t_end = 2.0 * (2.0 * PI + 4.0);
-    let (_, one_call) = run(&SYS, 1e-8, &[t_end]);
+    let (_, one_call) = run(&mut SYS.clone(), 1e-8, &[t_end]);
     // Stops exactly on the first event (x = v t reaches b at t = 1 exactly), right
     // after it, and on a grid of 1000 calls.
     let mut stops = vec![1.0, 1.0 + 1e-15, 1.0 + 1e-9];
@@ -187,7 +187,7 @@ fn call_boundaries_neither_lose_nor_repeat_events() {
             .map(|k| t_end * k as f64 / 1000.0)
             .filter(|t| *t > 1.1),
     );
-    let (ode, many_calls) = run(&SYS, 1e-8, &stops);
+    let (ode, many_calls) = run(&mut SYS.clone(), 1e-8, &stops);
     assert_eq!(ode.time(), t_end);
     assert_eq!(many_calls.len(), one_call.len());
     for ((a, _), (b, _)) in many_calls.iter().zip(&one_call) {
@@ -221,7 +221,7 @@ impl OdeSystem<4> for Twins {
 #[test]
 fn simultaneous_events_end_one_step_and_are_reported_once_each() {
     let t_end = 2.0 * (2.0 * PI + 4.0);
-    let (single, single_events) = run(&SYS, 1e-8, &[t_end]);
+    let (single, single_events) = run(&mut SYS.clone(), 1e-8, &[t_end]);
     let settings = Settings {
         rtol: 1e-8,
         scale: [1.0; 4],
@@ -231,7 +231,7 @@ fn simultaneous_events_end_one_step_and_are_reported_once_each() {
     };
     let mut ode = Integrator::new(settings, 0.0, [0.0, V, 0.0, V]).unwrap();
     let mut seen = Vec::new();
-    ode.advance_to(&Twins(SYS), t_end, &mut |e: &Event, _: &[f64; 4]| {
+    ode.advance_to(&mut Twins(SYS), t_end, &mut |e: &Event, _: &[f64; 4]| {
         seen.push(*e)
     })
     .unwrap();

@@ -37,7 +37,7 @@ const RENAMED: [(&str, &str); 7] = [
     ("K_mn", "k_mn"),
     ("K_ma", "k_ma"),
     ("meshPhase", "mesh_phase"),
-    ("dampingInBacklash", "damping_in_backlash"),
+    ("contactLaw", "contact_law"),
     ("torsionalOnly", "torsional_only"),
     ("initialState", "initial_state"),
 ];

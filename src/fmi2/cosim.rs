@@ -13,19 +13,12 @@ use fmi_sys::fmi2::*;
 /// after n steps), far below it, while any real mismatch is far above.
 pub const TIME_TOLERANCE: f64 = 1e-9;
 
-fn contact_name(state: i32) -> &'static str {
-    match state {
-        1 => "drive-side contact",
-        -1 => "back-side contact",
-        _ => "separated",
-    }
-}
-
 fn log_event(instance: &Instance, event: &ContactEvent) {
     let helix = if event.helix == 0 { "left" } else { "right" };
-    let what = if event.to == 0 {
+    let (from, to) = (event.from.contact(), event.to.contact());
+    let what = if to == 0 && from != 0 {
         "contact loss"
-    } else if event.from == 0 {
+    } else if from == 0 && to != 0 {
         "impact"
     } else {
         "contact change"
@@ -36,8 +29,7 @@ fn log_event(instance: &Instance, event: &ContactEvent) {
         &format!(
             "t = {} s: {what} on the {helix} helix ({} -> {})",
             event.time,
-            contact_name(event.from),
-            contact_name(event.to)
+            event.from, event.to
         ),
     );
 }

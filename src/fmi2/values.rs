@@ -6,7 +6,7 @@ use super::table::{
     BooleanParameter, EnumerationParameter, IntegerOutput, IntegerParameter, RealCalculated,
     RealInput, RealOutput, RealParameter,
 };
-use crate::model::{Geometry, InitialState, MeshPhase, Outputs, Params, Torques};
+use crate::model::{ContactLaw, Geometry, InitialState, MeshPhase, Outputs, Params, Torques};
 use crate::simulation::SolverOptions;
 
 /// What the parameters and options of one instance are set to (before and after the
@@ -196,6 +196,11 @@ pub fn enumeration_parameter(s: &Setup, var: EnumerationParameter) -> i64 {
             InitialState::Equilibrium => 1,
             InitialState::Rest => 2,
         },
+        EnumerationParameter::ContactLaw => match s.params.contact_law {
+            ContactLaw::Paper => 1,
+            ContactLaw::KelvinVoigt => 2,
+            ContactLaw::NoTension => 3,
+        },
     }
 }
 
@@ -212,20 +217,24 @@ pub fn set_enumeration_parameter(s: &mut Setup, var: EnumerationParameter, value
             2 => s.params.initial_state = InitialState::Rest,
             _ => return false,
         },
+        EnumerationParameter::ContactLaw => match value {
+            1 => s.params.contact_law = ContactLaw::Paper,
+            2 => s.params.contact_law = ContactLaw::KelvinVoigt,
+            3 => s.params.contact_law = ContactLaw::NoTension,
+            _ => return false,
+        },
     }
     true
 }
 
 pub fn boolean_parameter(s: &Setup, var: BooleanParameter) -> bool {
     match var {
-        BooleanParameter::DampingInBacklash => s.params.damping_in_backlash,
         BooleanParameter::TorsionalOnly => s.params.torsional_only,
     }
 }
 
 pub fn set_boolean_parameter(s: &mut Setup, var: BooleanParameter, value: bool) {
     match var {
-        BooleanParameter::DampingInBacklash => s.params.damping_in_backlash = value,
         BooleanParameter::TorsionalOnly => s.params.torsional_only = value,
     }
 }

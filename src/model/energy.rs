@@ -6,7 +6,7 @@
 //! mesh potential 1/2 k_i f(delta_i)^2 + the potentials of the constant torques and of
 //! gravity (minus their work).
 
-use super::dynamics::{GearModel, GEAR, PINION};
+use super::{GearModel, GEAR, PINION};
 use super::{Torques, N_DOF, N_STATES};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -1,22 +1,36 @@
-//! The physics of MODEL.md: parameters, derived geometry, the mesh of each helix, the
+//! The physics of docs/model.md: parameters, derived geometry, the mesh of each helix, the
 //! twelve equations of motion, the initial state and the reported outputs.
 //! Pure functions over plain data: no FMI, no `unsafe`.
 
-mod dynamics;
 mod energy;
 mod equilibrium;
+mod gear;
 mod geometry;
 pub mod mesh;
 mod outputs;
 mod params;
+mod rhs;
+pub mod trig;
 
-pub use dynamics::{GearModel, GearSystem, MeshState, TorqueRamp, GEAR, PINION};
+pub use gear::{GearModel, TorqueRamp};
+pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
+pub use rhs::{GearSystem, ModeChange};
 pub use energy::Energy;
 pub use geometry::Geometry;
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
-pub use params::{InitialState, MeshPhase, ParamError, Params, MIN_TEETH};
+pub use params::{ContactLaw, InitialState, MeshPhase, ParamError, Params, MIN_TEETH};
 
-/// Number of states: 12 coordinates (MODEL.md section 1 order) then their 12 velocities.
+/// Index of the first coordinate (y) of each half in the state, docs/model.md section 1
+/// order: [left, right].
+pub const PINION: [usize; 2] = [0, 3];
+pub const GEAR: [usize; 2] = [6, 9];
+/// Offsets of a half's coordinates from its first: translation along the line of action,
+/// axial translation, rotation. A velocity is `N_DOF` after its coordinate.
+pub const TRANSLATION_Y: usize = 0;
+pub const TRANSLATION_Z: usize = 1;
+pub const ROTATION: usize = 2;
+
+/// Number of states: 12 coordinates (docs/model.md section 1 order) then their 12 velocities.
 pub const N_STATES: usize = 24;
 /// Number of coordinates (degrees of freedom).
 pub const N_DOF: usize = 12;
@@ -27,6 +41,13 @@ pub const N_DOF: usize = 12;
 pub struct Torques {
     pub motor: f64,
     pub load: f64,
+}
+
+impl Torques {
+    pub const ZERO: Torques = Torques {
+        motor: 0.0,
+        load: 0.0,
+    };
 }
 
 impl Default for Torques {

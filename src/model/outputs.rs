@@ -1,4 +1,7 @@
-//! What the model reports (MODEL.md section 7), computed from a state at any time.
+//! What the model reports (docs/model.md section 7), computed from a state at any time.
+
+use super::mesh::{ContactModes, HAND};
+use super::{GearModel, Torques, GEAR, N_DOF, N_STATES, PINION, TRANSLATION_Y, TRANSLATION_Z};
 
 /// One helix mesh (index 0 = left, 1 = right).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -130,5 +133,85 @@ impl Outputs {
                     values.iter().find(|v| !v.is_finite()).map(|&v| (name, v))
                 })
             })
+    }
+}
+
+impl GearModel {
+    /// Everything docs/model.md section 7 reports, from a state at time `t` under
+    /// `torques`, in the contact modes the state lies in (`modes_of`).
+    pub fn outputs(&self, t: f64, y: &[f64; N_STATES], torques: Torques) -> Outputs {
+        self.outputs_in(self.modes_of(t, y), t, y, torques)
+    }
+
+    /// Everything docs/model.md section 7 reports, in the contact `modes`: the forces are
+    /// those of the right-hand side, from the same `meshes`.
+    pub fn outputs_in(
+        &self,
+        modes: ContactModes,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Torques,
+    ) -> Outputs {
+        let c = &self.coeffs;
+        let p = &self.params;
+        let geo = &self.geometry;
+        let sb = p.beta.sin();
+        let f_st = self.static_force(torques);
+        let mut mesh = [HelixOutputs::default(); 2];
+        let meshes = self.meshes(t, y, modes);
+        for (i, out) in mesh.iter_mut().enumerate() {
+            let m = meshes.helix(i);
+            *out = HelixOutputs {
+                force: m.force,
+                force_y: m.force * c.cos_b,
+                force_z: HAND[i] * m.force * sb,
+                static_force: f_st,
+                dynamic_factor: if f_st != 0.0 { m.force / f_st } else { 0.0 },
+                deflection: m.delta,
+                deflection_rate: m.rate,
+                dte: m.u,
+                stiffness: m.k,
+                contact: modes[i].contact(),
+            };
+        }
+        let mut coordinates = [0.0; N_DOF];
+        let mut velocities = [0.0; N_DOF];
+        coordinates.copy_from_slice(&y[..N_DOF]);
+        velocities.copy_from_slice(&y[N_DOF..]);
+        let mut dimless = [0.0; N_DOF];
+        for i in 0..2 {
+            for (base, radius) in [(PINION[i], geo.rb_pinion), (GEAR[i], geo.rb_gear)] {
+                dimless[base] = y[base] / self.length;
+                dimless[base + 1] = y[base + 1] / self.length;
+                dimless[base + 2] = radius * y[base + 2] / self.length;
+            }
+        }
+        let (mp, mg) = (geo.m_pinion_half, geo.m_gear_half);
+        let v = N_DOF;
+        let mut bearings = BearingReactions::default();
+        for i in 0..2 {
+            let (pi, gi) = (PINION[i], GEAR[i]);
+            // The rhs's coefficients, per unit mass, times the mass of the half.
+            let (py, pz) = (pi + TRANSLATION_Y, pi + TRANSLATION_Z);
+            let (gy, gz) = (gi + TRANSLATION_Y, gi + TRANSLATION_Z);
+            bearings.pinion_fy[i] = mp * (c.kpy * y[py] + c.cpy * y[v + py]);
+            bearings.pinion_fz[i] = mp * (c.kpz * y[pz] + c.cpz * y[v + pz]);
+            bearings.gear_fy[i] = mg * (c.kgy * y[gy] + c.cgy * y[v + gy]);
+            bearings.gear_fz[i] = mg * (c.kgz * y[gz] + c.cgz * y[v + gz]);
+        }
+        Outputs {
+            time: t,
+            force_y_total: mesh[0].force_y + mesh[1].force_y,
+            force_z_net: mesh[0].force_z + mesh[1].force_z,
+            mesh,
+            pinion_speed: 0.5 * (y[v + 2] + y[v + 5]),
+            pinion_angle: 0.5 * (y[2] + y[5]),
+            gear_speed: 0.5 * (y[v + 8] + y[v + 11]),
+            gear_angle: 0.5 * (y[8] + y[11]),
+            coordinates,
+            velocities,
+            p: dimless,
+            bearings,
+        }
     }
 }

@@ -14,6 +14,21 @@ pub enum MeshPhase {
     Time,
 }
 
+/// The normal mesh force law by contact mode (docs/model.md section 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum ContactLaw {
+    /// The paper's equation: the mesh damping acts always, so separated teeth still carry
+    /// c delta_dot (default).
+    Paper,
+    /// Spring and damper only in contact: the force jumps by c delta_dot at impact and at
+    /// separation.
+    KelvinVoigt,
+    /// A tooth pushes and never pulls: contact ends where the Kelvin-Voigt force reaches
+    /// zero.
+    NoTension,
+}
+
 /// Initial state (MODEL.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -62,7 +77,7 @@ pub struct Params {
     pub phi_e_l: f64,
     pub phi_e_r: f64,
     pub mesh_phase: MeshPhase,
-    pub damping_in_backlash: bool,
+    pub contact_law: ContactLaw,
     pub torsional_only: bool,
     pub initial_state: InitialState,
 }
@@ -130,7 +145,7 @@ impl Default for Params {
             phi_e_l: 0.0,
             phi_e_r: 0.0,
             mesh_phase: MeshPhase::Angle,
-            damping_in_backlash: true,
+            contact_law: ContactLaw::Paper,
             torsional_only: false,
             initial_state: InitialState::Equilibrium,
         }

@@ -3,12 +3,8 @@
 //! previous one reached (which is what makes jumps and hysteresis visible).
 
 use super::{fingerprint, SimError, Simulation, H_MIN_PER_NATURAL_TIME};
-use crate::model::{GearModel, N_DOF, N_STATES};
-use crate::model::{GEAR, PINION};
+use crate::model::{GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION};
 use crate::solver::{Integrator, Settings, SolverState};
-
-/// Index of the rotation of a half within its three coordinates (y, z, th).
-const ROTATION: usize = 2;
 
 impl Simulation {
     /// A simulation that continues this one at the same time, with the same torques and
@@ -38,7 +34,7 @@ impl Simulation {
         let old = self.integrator.settings();
         let settings = Settings {
             rtol: old.rtol,
-            scale: model.state_scales(),
+            scale: model.error_scales(self.torques()),
             h_max: old.h_max,
             h_min: H_MIN_PER_NATURAL_TIME / model.geometry().w_n,
             max_steps_per_call: old.max_steps_per_call,
@@ -61,10 +57,13 @@ impl Simulation {
                 stats: previous.stats,
             })
             .map_err(|e| SimError::Initial(e.to_string()))?;
+        // The thresholds and the rates moved: the modes of the state under the new model.
+        let modes = model.modes_of(t, &y);
         Ok(Simulation {
             model,
             integrator,
             inputs: self.inputs,
+            modes,
             params_hash,
             lookahead: None,
         })

@@ -29,6 +29,8 @@ pub struct Integrator<const N: usize> {
     /// Events reported at the current time: their functions sit within round-off of
     /// zero here, and their signs over the next sliver of time are noise, not crossings.
     pub(super) fired_here: u32,
+    /// Changes of the system's discrete state at the current time (bounded).
+    pub(super) switches_here: u32,
     pub(super) stats: Stats,
     // Stages of the step being tried: k2..k6, its end state and rhs there.
     pub(super) k: [[f64; N]; 5],
@@ -92,6 +94,7 @@ impl<const N: usize> Integrator<N> {
             err_prev: state.err_prev,
             event_signs: None,
             fired_here: 0,
+            switches_here: 0,
             stats: Stats::default(),
             k: [[0.0; N]; 5],
             y_new: [0.0; N],
@@ -161,6 +164,7 @@ impl<const N: usize> Integrator<N> {
         self.err_prev = state.err_prev;
         self.event_signs = state.event_signs;
         self.fired_here = state.events_here;
+        self.switches_here = 0;
         self.stats = state.stats;
         self.f_valid = state.dydt.is_some();
         self.f = state.dydt.unwrap_or([0.0; N]);
@@ -212,7 +216,8 @@ impl<const N: usize> Integrator<N> {
     }
 
     /// Integrates to exactly `t_end`, calling `on_event` at each located event (with the
-    /// state there). On error the integrator stays at its last accepted step.
+    /// state there) after the system's `switch`. On error the integrator stays at its
+    /// last accepted step.
     ///
     /// On a CPU with AVX the same code runs compiled for AVX (chosen at run time, so the
     /// library still runs on any x86-64): three-operand instructions and four-wide
@@ -220,7 +225,7 @@ impl<const N: usize> Integrator<N> {
     /// give bit-identical results.
     pub fn advance_to<S: OdeSystem<N>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
         on_event: &mut impl FnMut(&Event, &[f64; N]),
     ) -> Result<(), SolverError> {
@@ -236,7 +241,7 @@ impl<const N: usize> Integrator<N> {
     #[target_feature(enable = "avx")]
     fn advance_to_avx<S: OdeSystem<N>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
         on_event: &mut impl FnMut(&Event, &[f64; N]),
     ) -> Result<(), SolverError> {
@@ -248,7 +253,7 @@ impl<const N: usize> Integrator<N> {
     #[inline(always)]
     fn advance_to_any<S: OdeSystem<N>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
         on_event: &mut impl FnMut(&Event, &[f64; N]),
     ) -> Result<(), SolverError> {
@@ -289,6 +294,7 @@ impl<const N: usize> Integrator<N> {
         let mut after_reject = false;
         let mut aim: Option<Aim> = None;
         let mut g_new = [0.0; MAX_EVENTS];
+        let mut rates_new = [0.0; MAX_EVENTS];
 
         while self.t < t_end {
             attempts += 1;
@@ -337,7 +343,12 @@ impl<const N: usize> Integrator<N> {
             }
             // The events that changed sign over this attempt.
             let crossed = if n_events > 0 {
-                sys.events(t1, &self.y_new, &mut g_new[..n_events]);
+                sys.events_and_rates(
+                    t1,
+                    &self.y_new,
+                    &mut g_new[..n_events],
+                    &mut rates_new[..n_events],
+                );
                 let signs = self.event_signs.unwrap_or(0);
                 (sign_bits(&g_new[..n_events]) ^ signs) & low_bits(n_events) & !self.fired_here
             } else {
@@ -384,6 +395,20 @@ impl<const N: usize> Integrator<N> {
                 continue;
             }
 
+            // A function that went across zero and back within the step: its first
+            // crossing is located and the step aimed at it.
+            if n_events > 0 && !matches!(kind, StepKind::ToEvent { .. }) {
+                let quiet = low_bits(n_events) & !crossed & !self.fired_here;
+                if let Some((t, mask)) = self.find_dip(sys, h, t1, quiet, &g_new, &rates_new) {
+                    aim = Some(Aim::Event {
+                        t,
+                        mask,
+                        refined: false,
+                    });
+                    continue;
+                }
+            }
+
             let mut fired = 0u32;
             let mut missed = 0u32;
             // Events to locate in this step: all that changed sign, except those that a
@@ -398,7 +423,9 @@ impl<const N: usize> Integrator<N> {
                     Located::AtStart(mask) => {
                         // Within round-off of the current point: it happens here, and
                         // the step is tried again from the new side.
-                        self.fire(mask, on_event);
+                        if let Err(e) = self.fire(sys, mask, on_event) {
+                            return Err(self.fail(h_at_start, e));
+                        }
                         self.fired_here |= mask;
                         continue;
                     }
@@ -428,6 +455,7 @@ impl<const N: usize> Integrator<N> {
             self.y = self.y_new;
             self.f = self.f_new;
             self.stats.steps += 1;
+            self.switches_here = 0;
             if kind == StepKind::Natural {
                 self.h = self
                     .controller
@@ -435,7 +463,9 @@ impl<const N: usize> Integrator<N> {
             }
             after_reject = false;
             if fired != 0 {
-                self.fire(fired, on_event);
+                if let Err(e) = self.fire(sys, fired, on_event) {
+                    return Err(self.fail(h_at_start, e));
+                }
             }
             self.fired_here = fired;
             if missed != 0 {

@@ -26,16 +26,42 @@ pub use events::Event;
 pub use integrator::Integrator;
 pub use state::{SolverState, Stats};
 
+/// An ODE system, possibly hybrid: its right-hand side may depend on a discrete state
+/// (modes) that changes only where an event function changes sign.
 pub trait OdeSystem<const N: usize> {
     /// Number of event functions (at most `MAX_EVENTS`).
     const N_EVENTS: usize;
-    /// The event functions read only `y[..EVENT_STATES]`: locating an event computes
-    /// only these components of the dense output (the others are passed as zero).
-    const EVENT_STATES: usize = N;
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
     /// Event functions; the integrator locates the times where one changes sign.
     fn events(&self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}
+    /// The event functions and their time derivatives along the solution (`NaN` where
+    /// unknown). With the rates, the integrator also finds a function that dips across
+    /// zero and back within one step (a grazing contact), which the signs at the step's
+    /// ends cannot show.
+    fn events_and_rates(&self, t: f64, y: &[f64; N], g: &mut [f64], rates: &mut [f64]) {
+        self.events(t, y, g);
+        rates.fill(f64::NAN);
+    }
+    /// The event functions read only `y[..event_states()]`: locating an event computes
+    /// only these components of the dense output (the others are passed as zero).
+    fn event_states(&self) -> usize {
+        N
+    }
+    /// Called once a step has ended exactly at the located `events` (all at time `t`,
+    /// state `y`): the system may change its discrete state there. Returns `None` when
+    /// nothing changed, else the mask of the event functions whose definition changed
+    /// with it: the integrator then evaluates the derivative afresh (the
+    /// first-same-as-last derivative belongs to the old modes) and reads the signs of
+    /// those functions anew. The others keep their remembered signs: functions that
+    /// just crossed sit at round-off from zero, where a fresh reading is noise.
+    fn switch(&mut self, _t: f64, _y: &[f64; N], _events: &[Event]) -> Option<u32> {
+        None
+    }
 }
+
+/// Most discrete-state changes at one instant (a switch whose new mode is at once
+/// inconsistent switches again); past it the integrator stops with an error.
+pub const MAX_SWITCHES_PER_INSTANT: u32 = 8;
 
 pub const MAX_EVENTS: usize = 8;
 
@@ -118,6 +144,8 @@ pub enum SolverError {
     NonFinite { t: f64 },
     /// `max_steps_per_call` step attempts did not reach the requested time.
     TooManySteps { t: f64, steps: u64 },
+    /// More than `MAX_SWITCHES_PER_INSTANT` changes of the discrete state at one time.
+    SwitchChain { t: f64, switches: u32 },
 }
 
 impl std::fmt::Display for SolverError {
@@ -140,6 +168,11 @@ impl std::fmt::Display for SolverError {
                     "the state or its derivative became non-finite after t = {t} s"
                 )
             }
+            SolverError::SwitchChain { t, switches } => write!(
+                f,
+                "{switches} changes of the contact modes at t = {t} s without progress \
+                 (the modes switch back and forth; limit {MAX_SWITCHES_PER_INSTANT})"
+            ),
             SolverError::TooManySteps { t, steps } => {
                 write!(
                     f,

@@ -1,0 +1,276 @@
+//! The model's parameters turned into every coefficient of the equations of motion
+//! (docs/model.md sections 2 to 4), derived once, and the natural scales of its states.
+
+use super::mesh::HAND;
+use super::{ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
+
+/// A torque input ramp: `at(t) = start + rate (t - t0)` (rates zero when the importer
+/// gives no derivative).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TorqueRamp {
+    pub t0: f64,
+    pub start: Torques,
+    pub rate: Torques,
+}
+
+impl TorqueRamp {
+    /// Constant torques.
+    pub fn constant(torques: Torques) -> Self {
+        TorqueRamp {
+            t0: 0.0,
+            start: torques,
+            rate: Torques {
+                motor: 0.0,
+                load: 0.0,
+            },
+        }
+    }
+
+    #[inline(always)]
+    pub fn at(&self, t: f64) -> Torques {
+        let dt = t - self.t0;
+        Torques {
+            motor: self.start.motor + self.rate.motor * dt,
+            load: self.start.load + self.rate.load * dt,
+        }
+    }
+}
+
+/// Coefficients of one helix's mesh.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct HelixCoeffs {
+    /// s_i sin(beta): axial part of the normal deflection.
+    pub(super) ssb: f64,
+    /// Mean and amplitude of the transmission error.
+    pub(super) e_m: f64,
+    pub(super) e_a: f64,
+    /// Stiffness phase phi_k,i, and its sine and cosine.
+    pub(super) phi_k: f64,
+    pub(super) sin_k: f64,
+    pub(super) cos_k: f64,
+    /// sin and cos of the transmission-error phase phi_e,i.
+    pub(super) sin_e: f64,
+    pub(super) cos_e: f64,
+    /// Axial accelerations per newton of normal mesh force: pinion half -s_i sin(beta) /
+    /// m_pi, gear half +s_i sin(beta) / m_gi.
+    pub(super) a_pz: f64,
+    pub(super) a_gz: f64,
+}
+
+/// Every coefficient of the right-hand side, per unit mass or inertia.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Coeffs {
+    pub(super) rb: f64,
+    pub(super) rb_g: f64,
+    pub(super) cos_b: f64,
+    pub(super) b_n: f64,
+    pub(super) k_mn: f64,
+    pub(super) k_ma: f64,
+    /// 4 zeta_m^2 m_e: c_i = sqrt(cm k_i).
+    pub(super) cm: f64,
+    /// 2 zeta_m sqrt(K_mn m_e): c_i when the stiffness is constant.
+    pub(super) c0: f64,
+    pub(super) z_p: f64,
+    pub(super) w_h: f64,
+    pub(super) time_phase: bool,
+    /// Some e_a,i != 0: the transmission error needs sin and cos of the phase.
+    pub(super) te: bool,
+    /// K_ma != 0: the stiffness (and with it the damping) varies.
+    pub(super) varying_k: bool,
+    pub(super) contact_law: ContactLaw,
+    pub(super) torsional_only: bool,
+    pub(super) helix: [HelixCoeffs; 2],
+    /// Accelerations per newton of normal mesh force: pinion y (-cos b / m_pi), pinion
+    /// rotation (-cos b r_b / J_pi), gear y (+cos b / m_gi), gear rotation
+    /// (+cos b R_b / J_gi).
+    pub(super) a_py: f64,
+    pub(super) a_pth: f64,
+    pub(super) a_gy: f64,
+    pub(super) a_gth: f64,
+    /// Supports and couplings over the mass (or inertia) of the half they act on.
+    pub(super) kpy: f64,
+    pub(super) cpy: f64,
+    pub(super) kgy: f64,
+    pub(super) cgy: f64,
+    pub(super) kpz: f64,
+    pub(super) cpz: f64,
+    pub(super) kgz: f64,
+    pub(super) cgz: f64,
+    pub(super) kplr: f64,
+    pub(super) cplr: f64,
+    pub(super) kglr: f64,
+    pub(super) cglr: f64,
+    pub(super) kpt: f64,
+    pub(super) kgt: f64,
+    /// 1 / (2 J_pi) and -1 / (2 J_gi): angular accelerations per N m of motor and load.
+    pub(super) tp: f64,
+    pub(super) tg: f64,
+    pub(super) g: f64,
+}
+
+/// The model: parameters, geometry and every coefficient, derived once.
+#[derive(Clone, Debug)]
+pub struct GearModel {
+    pub(super) params: Params,
+    pub(super) geometry: Geometry,
+    pub(super) coeffs: Coeffs,
+    /// Length scale of the dimensionless form and of the state scales: b_n, or m_n / 30
+    /// when b_n = 0 (the paper's b_n for its module).
+    pub(super) length: f64,
+}
+
+impl GearModel {
+    /// Validates `params`, derives the geometry (MODEL.md section 2) and every coefficient.
+    pub fn new(params: Params) -> Result<GearModel, ParamError> {
+        params.validate()?;
+        let geo = Geometry::new(&params);
+        let p = &params;
+        let (sb, cb) = p.beta.sin_cos();
+        let mp = geo.m_pinion_half;
+        let mg = geo.m_gear_half;
+        let jp = geo.j_pinion_half;
+        let jg = geo.j_gear_half;
+        let wn = geo.w_n;
+        let helix = |i: usize, phi_k: f64, e_m: f64, e_a: f64, phi_e: f64| {
+            let ssb = HAND[i] * sb;
+            let (sin_k, cos_k) = phi_k.sin_cos();
+            let (sin_e, cos_e) = phi_e.sin_cos();
+            HelixCoeffs {
+                ssb,
+                e_m,
+                e_a,
+                phi_k,
+                sin_k,
+                cos_k,
+                sin_e,
+                cos_e,
+                a_pz: -ssb / mp,
+                a_gz: ssb / mg,
+            }
+        };
+        let coeffs = Coeffs {
+            rb: geo.rb_pinion,
+            rb_g: geo.rb_gear,
+            cos_b: cb,
+            b_n: p.b_n,
+            k_mn: p.k_mn,
+            k_ma: p.k_ma,
+            cm: 4.0 * p.zeta_m * p.zeta_m * geo.m_e,
+            c0: 2.0 * p.zeta_m * (p.k_mn * geo.m_e).sqrt(),
+            z_p: p.z_p as f64,
+            w_h: geo.w_h,
+            time_phase: p.mesh_phase == MeshPhase::Time,
+            te: p.e_a_l != 0.0 || p.e_a_r != 0.0,
+            varying_k: p.k_ma != 0.0,
+            contact_law: p.contact_law,
+            torsional_only: p.torsional_only,
+            helix: [
+                helix(0, p.phi_k_l, p.e_m_l, p.e_a_l, p.phi_e_l),
+                helix(1, p.phi_k_r, p.e_m_r, p.e_a_r, p.phi_e_r),
+            ],
+            a_py: -cb / mp,
+            a_pth: -cb * geo.rb_pinion / jp,
+            a_gy: cb / mg,
+            a_gth: cb * geo.rb_gear / jg,
+            kpy: p.k_py / mp,
+            cpy: 2.0 * p.xi_py * wn,
+            kgy: p.k_gy / mg,
+            cgy: 2.0 * p.xi_gy * wn,
+            kpz: p.k_pz / mp,
+            cpz: 2.0 * p.xi_pz * wn,
+            kgz: p.k_gz / mg,
+            cgz: 2.0 * p.xi_gz * wn,
+            kplr: p.k_plr / mp,
+            cplr: 2.0 * p.xi_plr * wn,
+            kglr: p.k_glr / mg,
+            cglr: 2.0 * p.xi_glr * wn,
+            kpt: p.k_pt / jp,
+            kgt: p.k_gt / jg,
+            tp: 0.5 / jp,
+            tg: -0.5 / jg,
+            g: p.g,
+        };
+        let length = if p.b_n > 0.0 { p.b_n } else { p.m_n / 30.0 };
+        Ok(GearModel {
+            params,
+            geometry: geo,
+            coeffs,
+            length,
+        })
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// Length scale of the dimensionless form (MODEL.md section 6) and of the state
+    /// scales: b_n, or m_n / 30 when there is no backlash.
+    pub fn length_scale(&self) -> f64 {
+        self.length
+    }
+
+    /// Static reference force of one helix, F_st,i = (T_p / 2) / (r_b cos(beta)) (N).
+    pub fn static_force(&self, torques: Torques) -> f64 {
+        0.5 * torques.motor / (self.geometry.rb_pinion * self.coeffs.cos_b)
+    }
+
+    /// Angular acceleration of the rigid pair, reduced to the pinion:
+    /// (T_p - T_g r_b / R_b) / (J_p + J_g (r_b / R_b)^2) (rad/s^2).
+    pub fn rolling_acceleration(&self, torques: Torques) -> f64 {
+        let n = self.geometry.ratio();
+        (torques.motor - torques.load * n) / self.geometry.reduced_inertia()
+    }
+
+    /// Natural scale of each state: the length scale for translations, it over r_b or
+    /// R_b for rotations, and w_n times these for the velocities.
+    pub fn state_scales(&self) -> [f64; N_STATES] {
+        let l = self.length;
+        let mut s = [0.0; N_STATES];
+        for i in 0..2 {
+            for (base, radius) in [
+                (PINION[i], self.geometry.rb_pinion),
+                (GEAR[i], self.geometry.rb_gear),
+            ] {
+                s[base + TRANSLATION_Y] = l;
+                s[base + TRANSLATION_Z] = l;
+                s[base + ROTATION] = l / radius;
+            }
+        }
+        for k in 0..N_DOF {
+            s[N_DOF + k] = s[k] * self.geometry.w_n;
+        }
+        s
+    }
+
+    /// The scales against which the integrator measures its error: `state_scales` with
+    /// the translation length min(length, 20 delta_st), delta_st = F_st / K_mn the static
+    /// deflection under `torques` (at least length / 1000). The error of a force is then
+    /// at most about 20 rtol F_st at any load: with b_n alone it would grow as
+    /// b_n / delta_st, 500 rtol F_st at 1/30 of the paper's torques, while at the paper's
+    /// load (delta_st = b_n / 17) the length stays b_n (docs/decisions.md, "Error scales").
+    pub fn error_scales(&self, torques: Torques) -> [f64; N_STATES] {
+        let geo = &self.geometry;
+        let pinion_torque = torques.motor.abs().max(torques.load.abs() * geo.ratio());
+        let static_deflection =
+            0.5 * pinion_torque / (geo.rb_pinion * self.coeffs.cos_b) / self.params.k_mn;
+        let length = self
+            .length
+            .min(ERROR_LENGTH_PER_STATIC_DEFLECTION * static_deflection)
+            .max(self.length / 1000.0);
+        let mut s = self.state_scales();
+        let shrink = length / self.length;
+        if shrink.is_finite() && shrink > 0.0 {
+            for v in s.iter_mut() {
+                *v *= shrink;
+            }
+        }
+        s
+    }
+}
+
+/// The error length as a multiple of the static deflection (`error_scales`).
+const ERROR_LENGTH_PER_STATIC_DEFLECTION: f64 = 20.0;

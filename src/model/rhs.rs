@@ -1,0 +1,212 @@
+//! The equations of motion (docs/model.md section 4) as the right-hand side of the
+//! 24-state first-order system, and the model as the integrator sees it: a hybrid system
+//! whose contact modes change only at located switches (docs/model.md section 3).
+//!
+//! The right-hand side is the product's hot loop (about 270 evaluations per mesh period):
+//! no division, no allocation, no branch that depends on anything but the model's fixed
+//! options, and at most one `sin` (or one `sin_cos` with a transmission error) and one
+//! `sqrt` (only when the stiffness varies) per helix.
+
+use super::mesh::{
+    ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
+    SWITCH_PUSH,
+};
+use super::trig::lanes;
+use super::{ContactLaw, GearModel, TorqueRamp, Torques, GEAR, N_DOF, N_STATES, PINION};
+use crate::solver::{Event, OdeSystem};
+
+impl GearModel {
+    /// The right-hand side of the 24-state system at time `t` under `torques`, in the
+    /// contact modes the state lies in (`modes_of`).
+    pub fn rhs(&self, t: f64, y: &[f64; N_STATES], torques: Torques, dy: &mut [f64; N_STATES]) {
+        self.rhs_in(self.modes_of(t, y), t, y, torques, dy)
+    }
+
+    /// The right-hand side of the 24-state system at time `t` under `torques` with the
+    /// contact `modes` held (docs/model.md sections 3 and 4).
+    #[inline(always)]
+    pub fn rhs_in(
+        &self,
+        modes: ContactModes,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Torques,
+        dy: &mut [f64; N_STATES],
+    ) {
+        let c = &self.coeffs;
+        let f = self.meshes(t, y, modes).force;
+        let v = N_DOF;
+        dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
+        let tp = c.tp * torques.motor;
+        let tg = c.tg * torques.load;
+        let h = &c.helix;
+        let (p, g) = (PINION, GEAR);
+        // Lane j is helix j, its partner half 1 - j; two-lane statements the compiler packs
+        // into SSE2 pairs (each lane the same operations as one helix written alone).
+        let mut store = |base: [usize; 2], offset: usize, a: [f64; 2]| {
+            dy[v + base[0] + offset] = a[0];
+            dy[v + base[1] + offset] = a[1];
+        };
+        store(
+            p,
+            0,
+            lanes(|j| c.a_py * f[j] + c.g - (c.kpy * y[p[j]] + c.cpy * y[v + p[j]])),
+        );
+        store(
+            p,
+            1,
+            lanes(|j| {
+                let (z, zj) = (p[j] + 1, p[1 - j] + 1);
+                h[j].a_pz * f[j]
+                    - (c.kplr * (y[z] - y[zj])
+                        + c.cplr * (y[v + z] - y[v + zj])
+                        + c.kpz * y[z]
+                        + c.cpz * y[v + z])
+            }),
+        );
+        store(
+            p,
+            2,
+            lanes(|j| c.a_pth * f[j] + tp - c.kpt * (y[p[j] + 2] - y[p[1 - j] + 2])),
+        );
+        store(
+            g,
+            0,
+            lanes(|j| c.a_gy * f[j] + c.g - (c.kgy * y[g[j]] + c.cgy * y[v + g[j]])),
+        );
+        store(
+            g,
+            1,
+            lanes(|j| {
+                let (z, zj) = (g[j] + 1, g[1 - j] + 1);
+                h[j].a_gz * f[j]
+                    - (c.kglr * (y[z] - y[zj])
+                        + c.cglr * (y[v + z] - y[v + zj])
+                        + c.kgz * y[z]
+                        + c.cgz * y[v + z])
+            }),
+        );
+        store(
+            g,
+            2,
+            lanes(|j| c.a_gth * f[j] + tg - c.kgt * (y[g[j] + 2] - y[g[1 - j] + 2])),
+        );
+        if c.torsional_only {
+            for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
+                dy[b] = 0.0;
+                dy[b + 1] = 0.0;
+                dy[v + b] = 0.0;
+                dy[v + b + 1] = 0.0;
+            }
+        }
+    }
+
+}
+
+/// A change of contact mode of one helix, at a located switch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeChange {
+    pub time: f64,
+    /// 0 left, 1 right.
+    pub helix: usize,
+    pub from: ContactMode,
+    pub to: ContactMode,
+}
+
+/// The model under a torque ramp in its current contact modes, as the integrator sees
+/// it. `switch` changes the modes at located switches and records each change.
+#[derive(Clone, Debug)]
+pub struct GearSystem<'a> {
+    pub model: &'a GearModel,
+    pub inputs: TorqueRamp,
+    pub modes: ContactModes,
+    /// The mode changes since this system was made, in order.
+    pub changes: Vec<ModeChange>,
+}
+
+impl<'a> GearSystem<'a> {
+    /// The model under `inputs` in the modes state `y0` at `t0` lies in.
+    pub fn new(model: &'a GearModel, inputs: TorqueRamp, t0: f64, y0: &[f64; N_STATES]) -> Self {
+        Self::with_modes(model, inputs, model.modes_of(t0, y0))
+    }
+
+    pub fn with_modes(model: &'a GearModel, inputs: TorqueRamp, modes: ContactModes) -> Self {
+        GearSystem {
+            model,
+            inputs,
+            modes,
+            changes: Vec::new(),
+        }
+    }
+}
+
+impl OdeSystem<N_STATES> for GearSystem<'_> {
+    const N_EVENTS: usize = N_SWITCHES;
+
+    /// Inlined into the integrator's stages, so that its AVX variant covers it too.
+    #[inline(always)]
+    fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
+        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dydt)
+    }
+
+    #[inline]
+    fn events(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64]) {
+        self.model.switching_functions(t, y, self.modes, g)
+    }
+
+    /// The deflection thresholds move at delta_dot; the rate of the contact force is not
+    /// computed (it needs the accelerations).
+    #[inline]
+    fn events_and_rates(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64], rates: &mut [f64]) {
+        let rate = self.model.switching_functions_and_rates(t, y, self.modes, g);
+        for i in 0..2 {
+            let base = SWITCHES_PER_HELIX * i;
+            rates[base + SWITCH_DRIVE] = rate[i];
+            rates[base + SWITCH_BACK] = rate[i];
+            rates[base + SWITCH_PUSH] = f64::NAN;
+        }
+    }
+
+    /// The deflections depend on the coordinates only; the contact force of
+    /// `noTension` on the velocities too.
+    fn event_states(&self) -> usize {
+        if self.model.params().contact_law == ContactLaw::NoTension {
+            N_STATES
+        } else {
+            N_DOF
+        }
+    }
+
+    /// The contact force of `noTension` is a switching function only in contact: it is
+    /// redefined where a helix's mode changes.
+    fn switch(&mut self, t: f64, y: &[f64; N_STATES], events: &[Event]) -> Option<u32> {
+        let mut changed = None;
+        for i in 0..2 {
+            let (mut crossed, mut rising) = (0u32, 0u32);
+            for e in events.iter().filter(|e| e.index / SWITCHES_PER_HELIX == i) {
+                let k = e.index % SWITCHES_PER_HELIX;
+                crossed |= 1 << k;
+                if e.rising {
+                    rising |= 1 << k;
+                }
+            }
+            if crossed == 0 {
+                continue;
+            }
+            let from = self.modes[i];
+            let to = self.model.next_mode(i, from, crossed, rising, t, y);
+            if to != from {
+                self.modes[i] = to;
+                self.changes.push(ModeChange {
+                    time: t,
+                    helix: i,
+                    from,
+                    to,
+                });
+                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
+                changed = Some(changed.unwrap_or(0) | push);
+            }
+        }
+        changed
+    }
+}

@@ -1,0 +1,151 @@
+//! A simulation's saved state: everything needed to continue bit-exactly, as versioned
+//! bytes (the FMU-state envelope adds its own magic and GUID around them).
+
+use super::{ContactEvent, Lookahead, SimError, Simulation};
+use crate::codec::{Reader, Writer};
+use crate::model::{ContactMode, ContactModes, TorqueRamp, Torques, N_STATES};
+use crate::solver::{DensePolynomial, SolverState};
+
+const MAGIC: [u8; 8] = *b"DHG-SIM\0";
+/// 3: the contact modes (of the integrator, of the step ahead, of its pending changes).
+const VERSION: u32 = 3;
+
+impl Simulation {
+    /// Time, states, contact modes, torques and rates, step size, counters and the step
+    /// taken ahead. Parameters are not included: a state is restored into a simulation
+    /// built from the same parameters (their fingerprint is checked).
+    pub fn save(&self) -> Vec<u8> {
+        let mut w = Writer::default();
+        w.bytes.extend_from_slice(&MAGIC);
+        w.u32(VERSION).u64(self.params_hash);
+        let r = &self.inputs;
+        w.f64s(&[r.t0, r.start.motor, r.start.load, r.rate.motor, r.rate.load]);
+        write_modes(&mut w, self.modes);
+        w.block(&self.integrator.state().to_bytes());
+        match &self.lookahead {
+            None => {
+                w.u8(0);
+            }
+            Some(ahead) => {
+                w.u8(1).f64(ahead.time).f64s(&ahead.step.to_words());
+                write_modes(&mut w, ahead.modes);
+                w.u32(ahead.pending.len() as u32);
+                for e in &ahead.pending {
+                    w.f64(e.time).u8(e.helix as u8).u8(e.from.code()).u8(e.to.code());
+                }
+            }
+        }
+        w.bytes
+    }
+
+    /// Restores a `save()`; a foreign, truncated or inconsistent buffer is refused with
+    /// `SimError::State` and nothing changes.
+    pub fn restore(&mut self, bytes: &[u8]) -> Result<(), SimError> {
+        if bytes.len() < 12 || bytes[..8] != MAGIC {
+            return Err(SimError::State(
+                "not a saved state of this FMU (bad magic)".into(),
+            ));
+        }
+        let mut r = Reader::new(&bytes[8..]);
+        let version = r.u32("the version").map_err(SimError::State)?;
+        if version != VERSION {
+            return Err(SimError::State(format!(
+                "saved state version {version}, this FMU reads {VERSION}"
+            )));
+        }
+        let (inputs, modes, solver, lookahead) = self.read(&mut r).map_err(SimError::State)?;
+        self.integrator
+            .set_state(&solver)
+            .map_err(|e| SimError::State(e.to_string()))?;
+        self.inputs = inputs;
+        self.modes = modes;
+        self.lookahead = lookahead;
+        Ok(())
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn read(
+        &self,
+        r: &mut Reader,
+    ) -> Result<
+        (
+            TorqueRamp,
+            ContactModes,
+            SolverState<N_STATES>,
+            Option<Lookahead>,
+        ),
+        String,
+    > {
+        if r.u64("the parameter fingerprint")? != self.params_hash {
+            return Err("saved from a model with other parameters".into());
+        }
+        let [t0, motor, load, motor_rate, load_rate] = r.f64s::<5>("torque input")?;
+        let inputs = TorqueRamp {
+            t0,
+            start: Torques { motor, load },
+            rate: Torques {
+                motor: motor_rate,
+                load: load_rate,
+            },
+        };
+        let law = self.model.params().contact_law;
+        let modes = read_modes(r, law)?;
+        let solver = SolverState::from_bytes(r.block("the solver state")?)?;
+        let lookahead = match r.u8("the step ahead")? {
+            0 => None,
+            1 => {
+                let time = r.f64("time of the step ahead")?;
+                let words = (0..DensePolynomial::<N_STATES>::WORDS)
+                    .map(|_| r.f64("step ahead"))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let step = DensePolynomial::from_words(&words)
+                    .ok_or_else(|| "saved step ahead is malformed".to_owned())?;
+                if !(step.span().0 <= time && time <= solver.t) {
+                    return Err(format!("saved time {time} lies outside its step ahead"));
+                }
+                let inside = read_modes(r, law)?;
+                let count = r.u32("the pending contact changes")?;
+                let mut pending = Vec::new();
+                for _ in 0..count {
+                    let time = r.f64("a pending contact change")?;
+                    let helix = r.u8("a pending contact change")?;
+                    let from = read_mode(r, law)?;
+                    let to = read_mode(r, law)?;
+                    if helix > 1 {
+                        return Err("saved pending contact change is malformed".into());
+                    }
+                    pending.push(ContactEvent {
+                        time,
+                        helix: helix as usize,
+                        from,
+                        to,
+                    });
+                }
+                Some(Lookahead {
+                    time,
+                    step,
+                    modes: inside,
+                    pending,
+                })
+            }
+            _ => return Err("saved state has a malformed tail".into()),
+        };
+        r.finish("the saved state")?;
+        Ok((inputs, modes, solver, lookahead))
+    }
+}
+
+fn write_modes(w: &mut Writer, modes: ContactModes) {
+    w.u8(modes[0].code()).u8(modes[1].code());
+}
+
+fn read_mode(r: &mut Reader, law: crate::model::ContactLaw) -> Result<ContactMode, String> {
+    let code = r.u8("a contact mode")?;
+    ContactMode::from_code(code)
+        .filter(|m| m.allowed(law))
+        .ok_or_else(|| format!("saved contact mode {code} is not one of this contact law's"))
+}
+
+fn read_modes(r: &mut Reader, law: crate::model::ContactLaw) -> Result<ContactModes, String> {
+    Ok([read_mode(r, law)?, read_mode(r, law)?])
+}

@@ -1,0 +1,124 @@
+//! docs/model.md section 10, check 8, through the packaged FMU: the convergence matrix.
+//! For every contact law, at 6700 rpm (contact loss), in the 4750 rpm resonance and in
+//! light-load rattle, the normal forces at the communication points of a run at the
+//! default tolerance stay within 1e-3 F_st of a run at a tolerance 1e-5 times smaller,
+//! for communication steps of 1e-6, 1e-5, 1e-4 and 1e-3 s over 10 ms.
+
+mod fmu_support;
+
+use double_helical_gear::model::{GearModel, Params, Torques};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiInstance;
+use fmu_support::*;
+use std::f64::consts::PI;
+
+const T_END: f64 = 0.01;
+const STEPS: [f64; 4] = [1e-6, 1e-5, 1e-4, 1e-3];
+const LAWS: [(&str, i32); 3] = [("paper", 1), ("kelvinVoigt", 2), ("noTension", 3)];
+const DEFAULT_RTOL: f64 = 1e-6;
+const LIMIT: f64 = 1e-3;
+
+struct Case {
+    name: &'static str,
+    speed: f64,
+    torques: Torques,
+}
+
+fn cases() -> [Case; 3] {
+    [
+        Case {
+            name: "6700 rpm",
+            speed: 6700.0 * PI / 30.0,
+            torques: Torques::default(),
+        },
+        Case {
+            name: "4750 rpm",
+            speed: 4750.0 * PI / 30.0,
+            torques: Torques::default(),
+        },
+        Case {
+            name: "rattle",
+            speed: 700.0,
+            torques: Torques {
+                motor: 10.0,
+                load: 30.0,
+            },
+        },
+    ]
+}
+
+fn instance(import: &Fmi2Import, case: &Case, law: i32, rtol: f64) -> InstanceCS {
+    let mut instance = import
+        .instantiate_cs("convergence", false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None).expect("init");
+    let reals = [
+        ("speed", case.speed),
+        ("motorTorque", case.torques.motor),
+        ("loadTorque", case.torques.load),
+        ("solver.rtol", rtol),
+    ];
+    for (name, value) in reals {
+        instance.set_real(&[vr(import, name)], &[value]).unwrap();
+    }
+    instance
+        .set_integer(&[vr(import, "contactLaw")], &[law])
+        .unwrap();
+    FmiInstance::exit_initialization_mode(&mut instance).expect("exit init");
+    instance
+}
+
+/// The two normal forces at every communication point of steps `h`.
+fn forces(import: &Fmi2Import, case: &Case, law: i32, rtol: f64, h: f64) -> Vec<[f64; 2]> {
+    let mut instance = instance(import, case, law, rtol);
+    let vrs = [vr(import, "mesh.left.F"), vr(import, "mesh.right.F")];
+    let n = (T_END / h).round() as usize;
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        instance.do_step(k as f64 * h, h, true).expect("do_step");
+        let mut f = [0.0; 2];
+        instance.get_real(&vrs, &mut f).unwrap();
+        out.push(f);
+    }
+    out
+}
+
+#[test]
+fn forces_converge_through_contact_loss_for_every_law() {
+    let import = import();
+    let mut table = String::from("| law | case | 1e-6 s | 1e-5 s | 1e-4 s | 1e-3 s |\n|---|---|---|---|---|---|\n");
+    let mut failures = Vec::new();
+    for (law_name, law) in LAWS {
+        for case in cases() {
+            let f_st = GearModel::new(Params {
+                speed: case.speed,
+                ..Params::default()
+            })
+            .unwrap()
+            .static_force(case.torques);
+            let reference = forces(&import, &case, law, DEFAULT_RTOL * 1e-5, STEPS[0]);
+            let mut row = format!("| {law_name} | {} |", case.name);
+            for h in STEPS {
+                let run = forces(&import, &case, law, DEFAULT_RTOL, h);
+                let stride = (h / STEPS[0]).round() as usize;
+                let worst = run
+                    .iter()
+                    .enumerate()
+                    .map(|(k, f)| {
+                        let r = reference[(k + 1) * stride - 1];
+                        (f[0] - r[0]).abs().max((f[1] - r[1]).abs()) / f_st
+                    })
+                    .fold(0.0, f64::max);
+                row += &format!(" {worst:.1e} |");
+                if !(worst <= LIMIT) {
+                    failures.push(format!("{law_name}, {}, h = {h}: {worst:e} F_st", case.name));
+                }
+            }
+            table += &row;
+            table.push('\n');
+        }
+    }
+    println!("largest |F - F_ref| / F_st over 10 ms:\n{table}");
+    assert!(failures.is_empty(), "above {LIMIT} F_st: {failures:?}\n{table}");
+}
