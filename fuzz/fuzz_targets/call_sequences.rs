@@ -1,9 +1,9 @@
-//! libFuzzer target: the bytes are a call sequence (tests/reliability_support/ops.rs) made
+//! libFuzzer target: the bytes are a call sequence (tests/support/reliability/ops.rs) made
 //! against the FMU functions linked into this binary, so that coverage guides the search;
-//! a broken property (tests/reliability_support/sequence.rs) aborts the run.
+//! a broken property (tests/support/reliability/sequence.rs) aborts the run.
 #![no_main]
 
-#[path = "../../tests/reliability_support/mod.rs"]
+#[path = "../../tests/support/reliability/mod.rs"]
 mod reliability_support;
 
 use double_helical_gear::fmi2::table::{self, Causality, Kind};

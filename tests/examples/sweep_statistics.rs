@@ -1,19 +1,10 @@
 //! The sweep engine of `examples/sweep` against single runs of the same points, written
 //! here independently of it: same windows, same samples, statistics computed afresh.
 
-#[allow(dead_code)] // parts used only by the example binary
-#[path = "../examples/sweep/engine.rs"]
-mod engine;
-#[allow(dead_code)] // parts used only by the example binary
-#[path = "../examples/sweep/parameters.rs"]
-mod parameters;
-#[allow(dead_code)] // parts used only by the example binary
-#[path = "../examples/sweep/statistics.rs"]
-mod statistics;
-
+use crate::engine::{self, Direction, Plan};
+use crate::parameters;
 use double_helical_gear::model::{Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
-use engine::{Direction, Plan};
 use std::f64::consts::PI;
 
 const PLAN: Plan = Plan {

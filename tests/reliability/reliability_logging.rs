@@ -2,15 +2,15 @@
 //! File descriptors 1 and 2 are redirected to files around a few hundred call sequences
 //! full of refused calls, discarded steps and altered states (the property test's
 //! harness, which also checks that each of them reached the logger), then read back.
-//! One test in this binary, so that no other test writes to them meanwhile.
+//! The descriptors are the process's, and libtest writes its report lines to them while
+//! other tests of the binary finish: so the test runs itself again in a child process of
+//! this binary, alone (`--exact`, one thread), and the parent checks the child passed.
 
-mod fmu_support;
-mod reliability_support;
-
+use crate::fmu_support;
+use crate::reliability_support::exports::Exports;
+use crate::reliability_support::ops;
+use crate::reliability_support::sequence::Runner;
 use fmi::traits::FmiImport;
-use reliability_support::exports::Exports;
-use reliability_support::ops;
-use reliability_support::sequence::Runner;
 use std::ffi::CString;
 use std::io::{Read, Seek};
 use std::os::fd::AsRawFd;
@@ -74,8 +74,14 @@ fn tempfile() -> std::fs::File {
     file
 }
 
+/// Set in the child process, where the test does its work.
+const ALONE: &str = "DHG_RELIABILITY_LOGGING_ALONE";
+
 #[test]
 fn nothing_reaches_stdout_or_stderr_and_every_error_reaches_the_logger() {
+    if std::env::var_os(ALONE).is_none() {
+        return run_alone_in_a_child_process();
+    }
     let import = fmu_support::import();
     let binding = import.binding("DoubleHelicalGear").expect("binding");
     let exports = Exports::of_library(&binding);
@@ -114,4 +120,30 @@ fn nothing_reaches_stdout_or_stderr_and_every_error_reaches_the_logger() {
     assert!(failures.is_empty(), "{failures:#?}");
     // The sequences did provoke errors: silence is not for want of trying.
     assert!(errors_logged > SEQUENCES, "{errors_logged} refused calls");
+}
+
+/// Runs this test in a child process of the same test binary, as its only test.
+fn run_alone_in_a_child_process() {
+    let module = module_path!().split_once("::").expect("crate::module").1;
+    let name =
+        format!("{module}::nothing_reaches_stdout_or_stderr_and_every_error_reaches_the_logger");
+    let child = std::process::Command::new(std::env::current_exe().expect("the test binary"))
+        .args([name.as_str(), "--exact", "--test-threads=1"])
+        .env(ALONE, "1")
+        .output()
+        .expect("run the test binary again");
+    let (out, err) = (
+        String::from_utf8_lossy(&child.stdout),
+        String::from_utf8_lossy(&child.stderr),
+    );
+    assert!(
+        child.status.success(),
+        "the child process failed ({}):\n{out}\n{err}",
+        child.status
+    );
+    // The filter matched: the child ran exactly this test.
+    assert!(
+        out.contains("test result: ok. 1 passed"),
+        "the child did not run the test:\n{out}\n{err}"
+    );
 }

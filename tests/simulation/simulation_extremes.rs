@@ -1,6 +1,6 @@
 //! Finite inputs far outside any physical range can overflow the outputs of the very first
 //! state; the simulation must then refuse them at the start (naming what overflowed)
-//! rather than report infinities after an OK (found by tests/reliability_sequences.rs).
+//! rather than report infinities after an OK (found by tests/reliability/reliability_sequences.rs).
 
 use double_helical_gear::model::{InitialState, Params, Torques};
 use double_helical_gear::simulation::{SimError, Simulation, SolverOptions};

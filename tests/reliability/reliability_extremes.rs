@@ -1,9 +1,8 @@
 //! Parameter values at the ends of the f64 range, found by the call-sequence property
 //! test: each initialization must answer (fmi2OK or fmi2Error with a message), never hang.
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi_sys::fmi2 as raw;
-use fmu_support::*;
 
 const OK: raw::fmi2Status = raw::fmi2Status_fmi2OK;
 const ERROR: raw::fmi2Status = raw::fmi2Status_fmi2Error;

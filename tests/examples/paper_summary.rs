@@ -1,20 +1,10 @@
-//! The paper example's core, shared with it through `#[path]` modules: its analysis on
-//! synthetic signals whose answers are known in closed form, its figures, and its summary
-//! of a short run of the packaged FMU.
+//! The paper example's core, shared with it through `#[path]` modules (declared in
+//! `main.rs`): its analysis on synthetic signals whose answers are known in closed form,
+//! its figures, and its summary of a short run of the packaged FMU.
 
-#[path = "../examples/paper/analysis.rs"]
-mod analysis;
-#[path = "../examples/paper/figures.rs"]
-mod figures;
-#[path = "../examples/paper/forces.rs"]
-mod forces;
-#[path = "../examples/paper/importer.rs"]
-mod importer;
-#[path = "../examples/paper/summary.rs"]
-mod summary;
-
-use analysis::Motion;
-use importer::{Case, Recording, RunPlan};
+use crate::analysis::{self, Motion};
+use crate::importer::{self, Case, Recording, RunPlan};
+use crate::{figures, forces, summary};
 use std::f64::consts::PI;
 
 /// The paper's case constants (MODEL.md section 2), for synthetic recordings.

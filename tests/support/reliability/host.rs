@@ -31,7 +31,7 @@ unsafe extern "C" fn record(
     argument: *const c_char,
 ) {
     let [instance, category, format, message] =
-        unsafe { crate::fmu_support::log_texts(instance, category, format, argument) };
+        unsafe { super::logger::log_texts(instance, category, format, argument) };
     let host = unsafe { &*(environment as *const Host) };
     host.log.lock().unwrap().push(Logged {
         instance,

@@ -1,6 +1,6 @@
 //! The README's table of variables is the one generated from `modelDescription/`:
 //! a variable added, renamed or re-documented there and not in the README fails here.
-//! `DHG_BLESS_README=1 cargo test --release --test readme_variables` rewrites it.
+//! `DHG_BLESS_README=1 cargo test --release --test fmu readme_variables` rewrites it.
 
 use double_helical_gear::fmi2::table::{VARIABLES, VARIABLES_MARKDOWN};
 
@@ -32,7 +32,7 @@ fn readme_table_of_variables_is_the_generated_one() {
     assert_eq!(
         &readme[start..end],
         VARIABLES_MARKDOWN,
-        "README's table of variables is stale: run DHG_BLESS_README=1 cargo test --release --test readme_variables"
+        "README's table of variables is stale: run DHG_BLESS_README=1 cargo test --release --test fmu readme_variables"
     );
     // One row per variable of the value-reference table, none missing.
     let rows = VARIABLES_MARKDOWN

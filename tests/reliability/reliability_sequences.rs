@@ -4,15 +4,13 @@
 //! calls after another instance was freed), through the packaged library. After every
 //! call: no fmi2Fatal, a status the standard allows in that state, nothing changed by a
 //! refused call, every error logged with its category and the instance's name, finite
-//! outputs from an instance that answered OK (tests/reliability_support/).
+//! outputs from an instance that answered OK (tests/support/reliability/).
 
-mod fmu_support;
-mod reliability_support;
-
+use crate::fmu_support;
+use crate::reliability_support::exports::Exports;
+use crate::reliability_support::ops;
+use crate::reliability_support::sequence::{Runner, Tally};
 use proptest::prelude::*;
-use reliability_support::exports::Exports;
-use reliability_support::ops;
-use reliability_support::sequence::{Runner, Tally};
 use std::ffi::CString;
 use std::sync::Mutex;
 

@@ -1,8 +1,7 @@
 //! The packaged shared library needs nothing beyond glibc and the C runtime (FMI.md).
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi::traits::FmiImport;
-use fmu_support::*;
 
 const ALLOWED: [&str; 7] = [
     "linux-vdso.so",

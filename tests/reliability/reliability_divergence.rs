@@ -2,9 +2,8 @@
 //! solver accepted, fmi2GetRealStatus(fmi2LastSuccessfulTime) says when that was, the
 //! warning reaches the logger, and a saved state taken before the step recovers it.
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi_sys::fmi2 as raw;
-use fmu_support::*;
 
 const OK: raw::fmi2Status = raw::fmi2Status_fmi2OK;
 const DISCARD: raw::fmi2Status = raw::fmi2Status_fmi2Discard;

@@ -2,10 +2,9 @@
 //! parameters, while a ninth thread instantiates and frees instances without pause: every
 //! trajectory equals its single-threaded run bit for bit.
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiInstance;
-use fmu_support::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 const CASES: [[(&str, f64); 2]; 8] = [

@@ -1,8 +1,7 @@
 //! Many instances per process, each in its own thread (canBeInstantiatedOnlyOncePerProcess
 //! = false): four concurrent runs with different parameters equal their sequential runs.
 
-mod fmu_support;
-use fmu_support::*;
+use crate::fmu_support::*;
 
 const CASES: [[(&str, f64); 2]; 4] = [
     [("K_ma", 2e8), ("motorTorque", 300.0)],

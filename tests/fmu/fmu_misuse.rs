@@ -1,9 +1,8 @@
 //! FMI.md "Behaviour an importer relies on", one test per rule, through the raw exports
 //! of the packaged library with a logger that captures every message.
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi_sys::fmi2 as raw;
-use fmu_support::*;
 use std::ffi::CString;
 
 const OK: raw::fmi2Status = raw::fmi2Status_fmi2OK;

@@ -1,10 +1,9 @@
 //! FMU state through the `fmi` crate: get/set and serialize/deserialize continue
 //! bit-exactly (FMI.md: canGetAndSetFMUstate, canSerializeFMUstate).
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi::fmi2::instance::CoSimulation;
 use fmi::traits::{FmiInstance, FmiStatus};
-use fmu_support::*;
 
 const H: f64 = 1e-4;
 

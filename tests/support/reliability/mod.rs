@@ -5,6 +5,8 @@
 pub mod calls;
 pub mod exports;
 pub mod host;
+#[path = "../logger.rs"]
+pub mod logger;
 pub mod model;
 pub mod ops;
 pub mod perform;

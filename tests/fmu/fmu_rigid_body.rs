@@ -1,9 +1,8 @@
 //! MODEL.md section 4 through the FMU: with unbalanced torques the pair speeds up at
 //! (T_p - T_g r_b / R_b) / (J_p + J_g (r_b / R_b)^2), read through pinion.w and gear.w.
 
-mod fmu_support;
+use crate::fmu_support::*;
 use fmi::traits::FmiInstance;
-use fmu_support::*;
 
 #[test]
 fn torque_imbalance_accelerates_the_rigid_pair() {

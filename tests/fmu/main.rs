@@ -1,0 +1,13 @@
+//! The packaged FMU, loaded as an importer loads it (the `fmi` crate and the raw exports
+//! of its shared library), and the README's table of its variables. One test binary
+//! (docs/testing.md).
+
+#[path = "../support/fmu.rs"]
+mod fmu_support;
+
+mod fmu_ldd;
+mod fmu_misuse;
+mod fmu_rigid_body;
+mod fmu_state;
+mod fmu_threads;
+mod readme_variables;

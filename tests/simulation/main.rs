@@ -1,0 +1,8 @@
+//! The simulation layer (`src/simulation.rs`): the model advanced in time, its saved
+//! state, short communication steps, extreme inputs, the continuation of a sweep.
+//! One test binary (docs/testing.md).
+
+mod simulation_extremes;
+mod simulation_short_calls;
+mod simulation_state;
+mod sweep_continuation;
