@@ -157,7 +157,7 @@ def run_up(fmu_path, motor, load, start_rpm, duration, step, parameters=None):
         "w_n": w_n,
         "r_b": r_b,
         "R_b": R_b,
-        # Whole wheels (MODEL.md section 2: solid discs of the reference radius).
+        # Whole wheels (docs/model.md section 2: solid discs of the reference radius).
         "J_p": m_p * r * r / 2,
         "J_g": m_g * R * R / 2,
     }

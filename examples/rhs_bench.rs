@@ -5,8 +5,8 @@
 //! Prints one JSON object: nanoseconds per evaluation for the paper's case (varying
 //! stiffness: one sin and one sqrt per helix), with transmission error (one sin_cos per
 //! helix), with constant stiffness (no transcendental function) and the event functions.
-//! The product's budget is about 40 ns per evaluation (MODEL.md case at <= 0.04 s CPU per
-//! simulated second with ~330 evaluations per mesh period).
+//! The product's budget is about 40 ns per evaluation (the default case of docs/model.md
+//! section 8 at <= 0.04 s CPU per simulated second with ~330 evaluations per mesh period).
 
 use double_helical_gear::model::{GearModel, GearSystem, Params, TorqueRamp, Torques};
 use double_helical_gear::solver::OdeSystem;

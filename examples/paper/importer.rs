@@ -79,7 +79,7 @@ impl Case {
         2.0 * std::f64::consts::PI / self.w_h
     }
 
-    /// F_st,i = (T_p / 2) / (r_b cos beta) from the torque and the geometry (MODEL.md
+    /// F_st,i = (T_p / 2) / (r_b cos beta) from the torque and the geometry (docs/model.md
     /// section 7), to check the FMU's `F_st` against.
     pub fn static_force_from_torque(&self) -> f64 {
         0.5 * self.motor_torque / (self.r_b * self.helix_angle.cos())
@@ -179,7 +179,7 @@ impl Fmu {
     }
 
     /// fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode with
-    /// every parameter and input at its start value (the paper's case, MODEL.md section 8).
+    /// every parameter and input at its start value (the paper's case, docs/model.md section 8).
     pub fn initialize(&mut self, start_time: f64) -> Result<(), ImportError> {
         FmiInstance::enter_initialization_mode(&mut self.instance, None, start_time, None)
             .map_err(fail("fmi2EnterInitializationMode"))?;

@@ -1,4 +1,4 @@
-//! The paper's case (MODEL.md section 8, all defaults) run through the packaged FMU as an
+//! The paper's case (docs/model.md section 8, all defaults) run through the packaged FMU as an
 //! importing tool runs it, with the figures and numbers of the paper's section 3.
 //!
 //!     cargo run --release --example paper [-- --help]

@@ -4,7 +4,7 @@
 use crate::analysis::{self, Motion};
 use crate::importer::{Case, ImportError, Recording};
 
-/// The coordinates of MODEL.md section 1 in the paper's order, by FMI name.
+/// The coordinates of docs/model.md section 1 in the paper's order, by FMI name.
 pub const COORDINATES: [&str; 12] = [
     "pinion.left.y",
     "pinion.left.z",

@@ -1,7 +1,7 @@
 //! The sweep itself: a grid of values of one parameter, cut into segments that run in
 //! parallel (rayon). Within a segment each point continues from the previous point's
 //! final state (`Simulation::continue_at`), so jumps and hysteresis show; the first point
-//! of a segment starts from the equilibrium of MODEL.md section 5. Independent points
+//! of a segment starts from the equilibrium of docs/model.md section 5. Independent points
 //! are segments of one point.
 //!
 //! Time windows are whole mesh periods, 2 pi / (z_p Omega), at the point's nominal

@@ -1,5 +1,6 @@
-//! Parameters by their FMI names (FMI.md), mapped onto `Params` through its serde form,
-//! so that any parameter of MODEL.md can be set or swept from the command line.
+//! Parameters by their FMI names (docs/fmi.md, "Variables"), mapped onto `Params` through
+//! its serde form, so that any parameter of docs/model.md section 8 can be set or swept
+//! from the command line.
 //!
 //! Units are the FMI ones (SI, angles in rad) except `speed`, which is in rpm here.
 //! `T_p` (alias `motorTorque`) sets the motor torque and the load torque that balances it,

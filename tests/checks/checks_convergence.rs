@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 7: convergence.
+//! docs/model.md section 10, check 7: convergence.
 //!
 //! Halving the tolerance changes the RMS mesh force of the paper's case by less than the
 //! tolerance promises: the RMS over 100 mesh periods after the start (sampled 20 times a

@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 5: energy.
+//! docs/model.md section 10, check 5: energy.
 //!
 //! With every damping ratio zero, K_ma = 0, no transmission error and constant torques
 //! the model is conservative: `GearModel::energy` (kinetic + springs + mesh potential

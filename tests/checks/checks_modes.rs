@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 2: linear modes.
+//! docs/model.md section 10, check 2: linear modes.
 //!
 //! With K_ma = 0 and the teeth in contact the model is linear. The eigenvalues of its
 //! 24-state system (the Jacobian of `GearModel::rhs` at the equilibrium, by central
@@ -84,7 +84,7 @@ fn hand_matrices(p: &Params) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
     add(&mut k, p.k_glr, &pair('g', 'z'));
     add(&mut k, p.k_pt, &pair('p', 't'));
     add(&mut k, p.k_gt, &pair('g', 't'));
-    // Coupling dampers: c = 2 xi m w_n with m the half they act on (MODEL.md section 4).
+    // Coupling dampers: c = 2 xi m w_n with m the half they act on (docs/model.md section 4).
     add(&mut c, 2.0 * p.xi_plr * mp * wn, &pair('p', 'z'));
     add(&mut c, 2.0 * p.xi_glr * mg * wn, &pair('g', 'z'));
     (m, k, c)

@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 6: the reduced oscillator.
+//! docs/model.md section 10, check 6: the reduced oscillator.
 //!
 //! `torsionalOnly` with symmetric halves, constant stiffness (K_ma = 0), the time phase
 //! and a transmission error e_i = E cos(w_h t) (phi_e,i = pi/2) reduces each helix to

@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 4: rigid-body rolling.
+//! docs/model.md section 10, check 4: rigid-body rolling.
 //!
 //! With unbalanced torques the reduced angular momentum
 //! L = sum_i (J_pi th_pi' + J_gi (r_b / R_b) th_gi') grows at exactly T_p - T_g r_b / R_b

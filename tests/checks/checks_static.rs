@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 1: static.
+//! docs/model.md section 10, check 1: static.
 //!
 //! Constant stiffness (K_ma = 0), no excitation: the simulated mean delta_i equals
 //! b_n + F_st,i / K_mn to 1e-6 relative, and every bearing deflection equals its force

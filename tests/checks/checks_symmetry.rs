@@ -1,4 +1,4 @@
-//! MODEL.md section 10, check 3: symmetry.
+//! docs/model.md section 10, check 3: symmetry.
 //!
 //! With symmetric halves and aligned phases the left and right mesh forces agree to
 //! round-off and the gear halves move axially in opposition (z_gl = -z_gr), so the net

@@ -7,7 +7,7 @@ use crate::importer::{self, Case, Recording, RunPlan};
 use crate::{figures, forces, summary};
 use std::f64::consts::PI;
 
-/// The paper's case constants (MODEL.md section 2), for synthetic recordings.
+/// The paper's case constants (docs/model.md section 2), for synthetic recordings.
 fn paper_case() -> Case {
     let speed = 5000.0 * 2.0 * PI / 60.0;
     let r_b = 42.861e-3;

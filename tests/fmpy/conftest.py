@@ -73,7 +73,7 @@ def start_value(variables, name):
 
 
 def whole_wheel_geometry(variables):
-    """MODEL.md section 2, computed here from the FMU's parameter start values
+    """docs/model.md section 2, computed here from the FMU's parameter start values
     independently of the FMU: radii, base radii and whole-wheel polar inertias."""
     z_p = start_value(variables, "z_p")
     z_g = start_value(variables, "z_g")

@@ -55,7 +55,7 @@ def test_torques_follow_the_characteristics(run, drivetrain):
 
 def test_speed_gain_is_the_impulse_of_the_net_torque(run):
     """The FMU's speed change over the run equals the impulse of the coupled torques over
-    the reduced inertia (MODEL.md section 4), whatever the vibration on the way."""
+    the reduced inertia (docs/model.md section 4), whatever the vibration on the way."""
     summary, _, _ = run
     assert summary["start_rpm"] == pytest.approx(START_RPM, rel=1e-3)
     gain = summary["end_rpm"] - summary["start_rpm"]
@@ -67,7 +67,7 @@ def test_speed_gain_is_the_impulse_of_the_net_torque(run):
 
 def test_resonance_is_passed(run):
     summary, _, _ = run
-    # w_n / z_p with the paper's data (MODEL.md section 2: w_n = 21662 rad/s, z_p = 30).
+    # w_n / z_p with the paper's data (docs/model.md section 2: w_n = 21662 rad/s, z_p = 30).
     assert summary["resonance_rpm"] == pytest.approx(6895, rel=1e-3)
     assert summary["start_rpm"] < summary["resonance_rpm"] < summary["end_rpm"]
 

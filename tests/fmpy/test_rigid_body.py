@@ -1,4 +1,4 @@
-"""Rigid-body rolling (MODEL.md section 4, check 4): with unbalanced torques the pair's
+"""Rigid-body rolling (docs/model.md section 4, check 4): with unbalanced torques the pair's
 mean speed changes at (T_p - T_g r_b/R_b) / (J_p + J_g (r_b/R_b)^2), whole-wheel
 inertias, whatever the mesh vibration; seen through the FMU's `pinion.w` and `gear.w`."""
 
@@ -19,7 +19,7 @@ def test_calculated_radii_match_model_md(model_description, variables, fmu_path)
     result = simulate_fmu(fmu_path, stop_time=1e-4, output_interval=1e-4, output=["r", "R", "r_b", "R_b"])
     for name in ["r", "R", "r_b", "R_b"]:
         assert result[name][0] == pytest.approx(g[name], rel=1e-12), name
-    # MODEL.md's figures for the paper's data.
+    # The figures of docs/model.md section 2 for the paper's data.
     assert g["r_b"] == pytest.approx(42.861e-3, abs=1e-6)
     assert g["R_b"] == pytest.approx(128.582e-3, abs=1e-6)
 

@@ -35,7 +35,7 @@ const LOAD_STEP: LoadStep = LoadStep {
     motor_torque: 300.0,
     load_before: 900.0,
     // 300 N m more load than the balanced 900 N m: the pair decelerates at about
-    // 1900 rad/s^2 (MODEL.md section 4), 19 rad/s in the 10 ms after the step.
+    // 1900 rad/s^2 (docs/model.md section 4), 19 rad/s in the 10 ms after the step.
     load_after: 1200.0,
     solver_rtol: 1e-6,
 };
@@ -266,7 +266,7 @@ fn load_step_run(h: f64) -> Vec<Outputs> {
     rows
 }
 
-/// The reference columns, under the FMU's variable names (FMI.md).
+/// The reference columns, under the FMU's variable names (docs/fmi.md, "Variables").
 fn columns(o: &Outputs) -> Vec<(String, f64)> {
     let mut cols = vec![("time".to_string(), o.time)];
     for (side, mesh) in ["left", "right"].iter().zip(&o.mesh) {

@@ -1,4 +1,5 @@
-//! The packaged shared library needs nothing beyond glibc and the C runtime (FMI.md).
+//! The packaged shared library needs nothing beyond glibc and the C runtime (docs/fmi.md,
+//! "Package").
 
 use crate::fmu_support::*;
 use fmi::traits::FmiImport;

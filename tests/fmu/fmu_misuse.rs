@@ -1,4 +1,4 @@
-//! FMI.md "Behaviour an importer relies on", one test per rule, through the raw exports
+//! docs/fmi.md, "Behaviour an importer relies on", one test per rule, through the raw exports
 //! of the packaged library with a logger that captures every message.
 
 use crate::fmu_support::*;
@@ -237,7 +237,8 @@ fn communication_point_must_match_the_fmu_time() {
     }
 }
 
-/// Each parameter set breaks one rule of FMI.md; fmi2ExitInitializationMode names it.
+/// Each parameter set breaks one rule of docs/fmi.md, "Behaviour an importer relies on";
+/// fmi2ExitInitializationMode names it.
 #[test]
 fn nonsense_parameters_are_refused_at_initialization() {
     let cases: [(&str, f64, &str); 5] = [

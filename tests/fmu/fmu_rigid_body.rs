@@ -1,4 +1,4 @@
-//! MODEL.md section 4 through the FMU: with unbalanced torques the pair speeds up at
+//! docs/model.md section 4 through the FMU: with unbalanced torques the pair speeds up at
 //! (T_p - T_g r_b / R_b) / (J_p + J_g (r_b / R_b)^2), read through pinion.w and gear.w.
 
 use crate::fmu_support::*;

@@ -1,5 +1,6 @@
 //! FMU state through the `fmi` crate: get/set and serialize/deserialize continue
-//! bit-exactly (FMI.md: canGetAndSetFMUstate, canSerializeFMUstate).
+//! bit-exactly (docs/fmi.md, "Capabilities": canGetAndSetFMUstate,
+//! canSerializeFMUstate).
 
 use crate::fmu_support::*;
 use fmi::fmi2::instance::CoSimulation;

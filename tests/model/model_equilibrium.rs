@@ -1,4 +1,4 @@
-//! The initial state (MODEL.md section 5) against a hand calculation, and the residual of
+//! The initial state (docs/model.md section 5) against a hand calculation, and the residual of
 //! the equations of motion there in every gauge case.
 
 use double_helical_gear::model::{GearModel, InitialState, Params, Torques, GEAR, PINION};

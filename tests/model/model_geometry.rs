@@ -1,4 +1,4 @@
-//! The derived geometry against the figures of MODEL.md section 2.
+//! The derived geometry against the figures of docs/model.md section 2.
 
 use double_helical_gear::model::{GearModel, Geometry, Params};
 
@@ -9,7 +9,7 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 #[test]
 fn papers_geometry_figures() {
     let g = Geometry::new(&Params::default());
-    // Figures as printed in MODEL.md (rounded to the digits shown).
+    // Figures as printed in docs/model.md section 2 (rounded to the digits shown).
     assert!(close(g.r_pinion * 1e3, 45.694, 1e-5), "r = {}", g.r_pinion);
     assert!(close(g.r_gear * 1e3, 137.083, 1e-5), "R = {}", g.r_gear);
     assert!(
@@ -49,7 +49,7 @@ fn geometry_formulas() {
         1e-15
     ));
     assert!(close(g.j_gear_half, 22.5 * g.r_gear.powi(2) / 2.0, 1e-15));
-    // m_e = J_p J_g / (J_g r_b^2 + J_p R_b^2) (MODEL.md section 9, corrected form).
+    // m_e = J_p J_g / (J_g r_b^2 + J_p R_b^2) (docs/model.md section 9, corrected form).
     let (jp, jg) = (g.j_pinion_half, g.j_gear_half);
     let me = jp * jg / (jg * g.rb_pinion.powi(2) + jp * g.rb_gear.powi(2));
     assert!(close(g.m_e, me, 1e-14));

@@ -1,4 +1,4 @@
-//! The mesh of each helix (MODEL.md section 3) and the outputs (section 7) against the
+//! The mesh of each helix (docs/model.md section 3) and the outputs (section 7) against the
 //! formulas written out by hand, at arbitrary states; the torsional lock; the torque ramp.
 
 use double_helical_gear::model::{

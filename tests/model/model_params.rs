@@ -1,4 +1,4 @@
-//! Parameters: the defaults of MODEL.md section 8 and every validation rule, each
+//! Parameters: the defaults of docs/model.md section 8 and every validation rule, each
 //! refused with the FMI name of the parameter and its rule.
 
 use double_helical_gear::model::{GearModel, InitialState, MeshPhase, Params};
