@@ -1,4 +1,4 @@
-//! Mechanical energy of a state (for MODEL.md section 10, check 5).
+//! Mechanical energy of a state (for docs/model.md section 10, check 5).
 //!
 //! With constant torques, constant stiffness (K_ma = 0) and no transmission error
 //! excitation the system is conservative when every damping ratio is zero, and

@@ -1,4 +1,4 @@
-//! The initial state (MODEL.md section 5): the quasi-static equilibrium in the frame that
+//! The initial state (docs/model.md section 5): the quasi-static equilibrium in the frame that
 //! rolls with the rigid pair, or rest.
 //!
 //! Equilibrium: with k_i = K_mn, e_i = e_m,i and the teeth on the loaded flank, the
@@ -24,7 +24,7 @@ use super::{InitialState, Torques, N_DOF, N_STATES};
 use nalgebra::{DMatrix, DVector};
 
 impl GearModel {
-    /// The initial state of MODEL.md section 5 (`equilibrium` or `rest` per the
+    /// The initial state of docs/model.md section 5 (`equilibrium` or `rest` per the
     /// parameter `initialState`) under the start torques, at t = 0 with th_pi = 0, the
     /// velocities those of rigid rolling at the nominal speed.
     pub fn initial_state(&self, torques: Torques) -> Result<[f64; N_STATES], String> {

@@ -120,7 +120,7 @@ pub struct GearModel {
 }
 
 impl GearModel {
-    /// Validates `params`, derives the geometry (MODEL.md section 2) and every coefficient.
+    /// Validates `params`, derives the geometry (docs/model.md section 2) and every coefficient.
     pub fn new(params: Params) -> Result<GearModel, ParamError> {
         params.validate()?;
         let geo = Geometry::new(&params);
@@ -207,7 +207,7 @@ impl GearModel {
         &self.geometry
     }
 
-    /// Length scale of the dimensionless form (MODEL.md section 6) and of the state
+    /// Length scale of the dimensionless form (docs/model.md section 6) and of the state
     /// scales: b_n, or m_n / 30 when there is no backlash.
     pub fn length_scale(&self) -> f64 {
         self.length

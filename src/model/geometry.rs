@@ -1,4 +1,4 @@
-//! Quantities derived once from the parameters (MODEL.md section 2).
+//! Quantities derived once from the parameters (docs/model.md section 2).
 
 use super::Params;
 
@@ -27,7 +27,7 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// MODEL.md section 2. `params` should be valid (`Params::validate`); the formulas
+    /// docs/model.md section 2. `params` should be valid (`Params::validate`); the formulas
     /// themselves do not check.
     pub fn new(params: &Params) -> Self {
         let cos_beta = params.beta.cos();

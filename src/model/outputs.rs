@@ -53,11 +53,11 @@ pub struct Outputs {
     pub pinion_angle: f64,
     pub gear_speed: f64,
     pub gear_angle: f64,
-    /// The 12 coordinates in MODEL.md section 1 order (m, rad).
+    /// The 12 coordinates in docs/model.md section 1 order (m, rad).
     pub coordinates: [f64; 12],
     /// Their velocities (m/s, rad/s).
     pub velocities: [f64; 12],
-    /// Dimensionless p_1..p_12 (MODEL.md section 6).
+    /// Dimensionless p_1..p_12 (docs/model.md section 6).
     pub p: [f64; 12],
     pub bearings: BearingReactions,
 }

@@ -1,10 +1,10 @@
-//! The model's parameters (MODEL.md section 8), their defaults and their validation.
+//! The model's parameters (docs/model.md section 8), their defaults and their validation.
 //! Angles are in rad, the speed in rad/s; every name maps to the FMI parameter of the
-//! same name in FMI.md (`K_mn` is `k_mn`, `B` is `face_width`, `phi_k,l` is `phi_k_l`).
+//! same name in docs/fmi.md (`K_mn` is `k_mn`, `B` is `face_width`, `phi_k,l` is `phi_k_l`).
 
 use serde::{Deserialize, Serialize};
 
-/// Source of the mesh phase phi_i (MODEL.md section 3).
+/// Source of the mesh phase phi_i (docs/model.md section 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MeshPhase {
@@ -29,7 +29,7 @@ pub enum ContactLaw {
     NoTension,
 }
 
-/// Initial state (MODEL.md section 5).
+/// Initial state (docs/model.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum InitialState {
@@ -82,7 +82,7 @@ pub struct Params {
     pub initial_state: InitialState,
 }
 
-/// A parameter that breaks a rule: names the parameter (as in FMI.md) and the rule.
+/// A parameter that breaks a rule: names the parameter (as in docs/fmi.md) and the rule.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
     pub parameter: &'static str,
@@ -105,7 +105,7 @@ const ALPHA_N_MAX: f64 = std::f64::consts::FRAC_PI_4 * (1.0 + 1e-12);
 pub const MIN_TEETH: u32 = 6;
 
 impl Default for Params {
-    /// MODEL.md section 8 (the paper's section 3): angles in rad, the speed in rad/s.
+    /// docs/model.md section 8 (the paper's section 3): angles in rad, the speed in rad/s.
     fn default() -> Self {
         Params {
             z_p: 30,
@@ -160,7 +160,7 @@ fn err(parameter: &'static str, message: impl Into<String>) -> ParamError {
 }
 
 impl Params {
-    /// Every real parameter with its FMI name, in FMI.md order.
+    /// Every real parameter with its FMI name, in docs/fmi.md order.
     pub fn reals(&self) -> [(&'static str, f64); 34] {
         [
             ("m_n", self.m_n),
@@ -200,7 +200,7 @@ impl Params {
         ]
     }
 
-    /// Rejects values that make no physical sense (FMI.md "Behaviour an importer relies
+    /// Rejects values that make no physical sense (docs/fmi.md "Behaviour an importer relies
     /// on"), naming the first offending parameter and its rule.
     ///
     /// Rules (docs/model.md, "Parameter rules"): every real finite; z_p, z_g >= 6;

@@ -5,6 +5,7 @@
 #[path = "../support/fmu.rs"]
 mod fmu_support;
 
+mod fmu_contact;
 mod fmu_ldd;
 mod fmu_misuse;
 mod fmu_rigid_body;

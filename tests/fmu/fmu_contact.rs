@@ -4,13 +4,11 @@
 //! default tolerance stay within 1e-3 F_st of a run at a tolerance 1e-5 times smaller,
 //! for communication steps of 1e-6, 1e-5, 1e-4 and 1e-3 s over 10 ms.
 
-mod fmu_support;
-
+use crate::fmu_support::*;
 use double_helical_gear::model::{GearModel, Params, Torques};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiInstance;
-use fmu_support::*;
 use std::f64::consts::PI;
 
 const T_END: f64 = 0.01;
