@@ -7,7 +7,15 @@
 //! whose instruction counts are repeatable on a shared machine where CPU times are not.
 //! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
 //! build still computes the same trajectory.
+//!
+//! Case `fmi2_get_real`: the cost of reading values through the FMI 2.0 exports (called
+//! directly, as the packaged library would be): `fmi2GetReal` of every Real value
+//! reference in one call, with the outputs already computed (`all_reals_us`) and as the
+//! first read after a step (`all_reals_after_step_us`: a step plus the read, less the
+//! step alone), one output per call (`one_output_us`), and one evaluation of the model's
+//! outputs (`outputs_eval_us`, `Simulation::outputs`), the unit of the others.
 
+use double_helical_gear::fmi2;
 use double_helical_gear::model::{Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use std::f64::consts::PI;
@@ -71,6 +79,9 @@ fn main() {
         None => 1.0,
     };
     let only = std::env::args().nth(3).unwrap_or_default();
+    if only.is_empty() || only == "fmi2_get_real" {
+        get_real_bench();
+    }
     for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
@@ -111,6 +122,109 @@ fn main() {
             s.rhs_evals as f64 / periods,
             rtol,
             sim.outputs().mesh[0].deflection
+        );
+    }
+}
+
+/// CPU microseconds per call of `f`, over `n` calls.
+fn per_call_us(n: u32, mut f: impl FnMut()) -> f64 {
+    let start = cpu_seconds();
+    for _ in 0..n {
+        f();
+    }
+    (cpu_seconds() - start) / f64::from(n) * 1e6
+}
+
+fn get_real_bench() {
+    use double_helical_gear::fmi2::table::{self, Kind};
+    use fmi_sys::fmi2::*;
+    let functions = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let guid = std::ffi::CString::new(table::GUID).expect("no NUL");
+    let ok = |status: fmi2Status, what: &str| assert_eq!(status, fmi2Status_fmi2OK, "{what}");
+    // SAFETY: the FMI 2.0 calling sequence, with valid strings, callbacks and arrays.
+    unsafe {
+        let c = fmi2::fmi2Instantiate(
+            c"bench".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &functions,
+            0,
+            0,
+        );
+        assert!(!c.is_null(), "fmi2Instantiate");
+        ok(fmi2::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), "setup");
+        ok(fmi2::fmi2EnterInitializationMode(c), "enter");
+        ok(fmi2::fmi2ExitInitializationMode(c), "exit");
+        let h = 1e-4;
+        let mut t = 0.0;
+        ok(fmi2::fmi2DoStep(c, t, h, 1), "first step");
+        t += h;
+        let reals: Vec<u32> = table::VARIABLES
+            .iter()
+            .filter(|v| table::type_name(v.kind) == "Real")
+            .map(|v| v.vr)
+            .collect();
+        let output = table::VARIABLES
+            .iter()
+            .find(|v| matches!(v.kind, Kind::RealOutput(_)))
+            .expect("a Real output")
+            .vr;
+        let mut values = vec![0.0; reals.len()];
+        let mut read_all = || {
+            let status = fmi2::fmi2GetReal(c, reals.as_ptr(), reals.len(), values.as_mut_ptr());
+            ok(status, "fmi2GetReal");
+        };
+        let n = 20_000;
+        let all = per_call_us(n, &mut read_all);
+        let mut one = 0.0;
+        let one_output = per_call_us(n, || {
+            ok(
+                fmi2::fmi2GetReal(c, &output, 1, &mut one),
+                "fmi2GetReal one",
+            );
+        });
+        // Short steps (served from the step taken ahead), alternately with and without a
+        // read after each, so that both see the same load.
+        let dt = 1e-7;
+        let (mut with_read, mut without) = (0.0, 0.0);
+        for _ in 0..10 {
+            with_read += per_call_us(n / 10, || {
+                ok(fmi2::fmi2DoStep(c, t, dt, 1), "step");
+                t += dt;
+                read_all();
+            });
+            without += per_call_us(n / 10, || {
+                ok(fmi2::fmi2DoStep(c, t, dt, 1), "step");
+                t += dt;
+            });
+        }
+        fmi2::fmi2FreeInstance(c);
+        let sim = Simulation::new(
+            Params::default(),
+            SolverOptions::default(),
+            Torques::default(),
+            0.0,
+        )
+        .expect("default simulation");
+        let mut sink = 0.0;
+        let eval = per_call_us(n, || sink += sim.outputs().mesh[0].force);
+        assert!(sink.is_finite());
+        let after_step = (with_read - without) / 10.0;
+        println!(
+            "{{\"case\":\"fmi2_get_real\",\"reals\":{},\"all_reals_us\":{all:.3},\
+             \"all_reals_after_step_us\":{after_step:.3},\"one_output_us\":{one_output:.3},\
+             \"outputs_eval_us\":{eval:.3},\"all_reals_in_output_evals\":{:.2},\
+             \"after_step_in_output_evals\":{:.2}}}",
+            reals.len(),
+            all / eval,
+            after_step / eval
         );
     }
 }
