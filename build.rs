@@ -1,12 +1,14 @@
-//! Generates, from `modelDescription/variables.toml`, the model description and the Rust
-//! value-reference table, then builds the cdylib (a nested `cargo build --lib`) and packs
-//! `<target>/fmu/DoubleHelicalGear.fmu`.
+//! Generates, from `modelDescription/variables.toml`, the model description, the Rust
+//! value-reference table and the parameters' field glue, then builds the cdylib (a nested
+//! `cargo build --lib`) and packs `<target>/fmu/DoubleHelicalGear.fmu`.
 //!
-//! - `DHG_NESTED_BUILD=1` (set for the nested build): only the table is generated.
+//! - `DHG_NESTED_BUILD=1` (set for the nested build): only the generated sources.
 //! - `DHG_SKIP_FMU=1`: the table and the XML, but no nested build and no zip.
 //!
 //! The helpers live in `modelDescription/build/`, beside the data they read.
 
+#[path = "modelDescription/build/glue.rs"]
+mod glue;
 #[path = "modelDescription/build/markdown.rs"]
 mod markdown;
 #[path = "modelDescription/build/package.rs"]
@@ -47,6 +49,7 @@ fn run() -> Result<(), String> {
     let (model_description, guid) = xml::model_description(&spec)?;
     let table = table::rust_table(&spec, &guid)?;
     write(&out_dir.join("variables.rs"), &table)?;
+    write(&out_dir.join("glue.rs"), &glue::glue(&spec)?)?;
     write(&out_dir.join("modelDescription.xml"), &model_description)?;
     write(
         &out_dir.join("variables.md"),

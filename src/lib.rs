@@ -6,9 +6,12 @@
 //! - [`model`]: parameters, geometry, mesh, equations of motion. Pure functions, no FFI.
 //! - [`solver`]: the adaptive Runge-Kutta 5(4) integrator with dense output and events.
 //! - [`simulation`]: a model plus its integrator and inputs, advanced to requested times.
+//! - [`fmi`]: the core every FMI interface version shares (variables, instance, state
+//!   machine, values, FMU states, logging); calls [`simulation`].
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
-//!   [`simulation`].
+//!   [`fmi`].
 
+pub mod fmi;
 pub mod fmi2;
 pub mod model;
 pub mod simulation;

@@ -61,7 +61,17 @@ pub struct DisplayUnit {
 pub struct Enumeration {
     pub name: String,
     pub description: String,
+    /// The Rust enum its parameters' fields have (default `crate::model::<name>`).
+    pub rust: Option<String>,
     pub items: Vec<EnumerationItem>,
+}
+
+impl Enumeration {
+    pub fn rust_type(&self) -> String {
+        self.rust
+            .clone()
+            .unwrap_or_else(|| format!("crate::model::{}", self.name))
+    }
 }
 
 #[derive(Deserialize)]
@@ -70,6 +80,42 @@ pub struct EnumerationItem {
     pub name: String,
     pub value: i32,
     pub description: String,
+    /// The Rust variant (default: the name in UpperCamelCase).
+    pub rust: Option<String>,
+}
+
+impl EnumerationItem {
+    pub fn rust_name(&self) -> String {
+        self.rust
+            .clone()
+            .unwrap_or_else(|| upper_camel_case(&self.name))
+    }
+}
+
+/// "mesh.left.F" is `MeshLeftF`, "p[3]" is `P3`, "kelvinVoigt" is `KelvinVoigt`.
+fn upper_camel_case(name: &str) -> String {
+    name.split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|part| !part.is_empty())
+        .map(|part| {
+            let mut chars = part.chars();
+            let first = chars.next().map(|c| c.to_ascii_uppercase());
+            first.into_iter().chain(chars).collect::<String>()
+        })
+        .collect()
+}
+
+/// "K_mn" is `k_mn`, "dampingInBacklash" is `damping_in_backlash`.
+pub fn snake_case(name: &str) -> String {
+    let mut out = String::new();
+    let mut previous_lower = false;
+    for c in name.chars() {
+        if c.is_ascii_uppercase() && previous_lower {
+            out.push('_');
+        }
+        previous_lower = c.is_ascii_lowercase() || c.is_ascii_digit();
+        out.push(c.to_ascii_lowercase());
+    }
+    out
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -129,26 +175,25 @@ pub struct Variable {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub rust: Option<String>,
+    /// A parameter's path in `Setup` (default `params.<name in snake_case>`).
+    pub field: Option<String>,
     pub depends_on: Option<Vec<String>>,
     pub description: String,
 }
 
 impl Variable {
-    /// The Rust enum variant: given, or the name in UpperCamelCase ("mesh.left.F" is
-    /// `MeshLeftF`, "p[3]" is `P3`).
+    /// The Rust enum variant: given, or the name in UpperCamelCase.
     pub fn rust_name(&self) -> String {
-        if let Some(r) = &self.rust {
-            return r.clone();
-        }
-        self.name
-            .split(|c: char| !c.is_ascii_alphanumeric())
-            .filter(|part| !part.is_empty())
-            .map(|part| {
-                let mut chars = part.chars();
-                let first = chars.next().map(|c| c.to_ascii_uppercase());
-                first.into_iter().chain(chars).collect::<String>()
-            })
-            .collect()
+        self.rust
+            .clone()
+            .unwrap_or_else(|| upper_camel_case(&self.name))
+    }
+
+    /// The parameter's field in `Setup`: given, or `params.<name in snake_case>`.
+    pub fn field(&self) -> String {
+        self.field
+            .clone()
+            .unwrap_or_else(|| format!("params.{}", snake_case(&self.name)))
     }
 
     pub fn start_as_real(&self) -> Option<f64> {
@@ -160,7 +205,24 @@ impl Variable {
     }
 }
 
+/// The family a type is read and written in: 0 Real, 1 Integer (with Enumeration), 2
+/// Boolean.
+pub fn family(ty: Type) -> usize {
+    match ty {
+        Type::Real => 0,
+        Type::Integer | Type::Enumeration => 1,
+        Type::Boolean => 2,
+    }
+}
+
 impl Spec {
+    /// A variable's index among those of its family in value-reference order: the slot
+    /// of its value in the instance's cache.
+    pub fn slot(&self, v: &Variable) -> u16 {
+        let same = |o: &&Variable| family(o.ty) == family(v.ty) && o.vr < v.vr;
+        self.variable.iter().filter(same).count() as u16
+    }
+
     pub fn read(path: &std::path::Path) -> Result<Spec, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let spec: Spec = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -239,6 +301,9 @@ impl Spec {
             }
             if v.causality == Causality::Input && v.initial.is_some() {
                 return bad("an input must not have `initial`");
+            }
+            if v.field.is_some() && v.causality != Causality::Parameter {
+                return bad("only a parameter has a `field`");
             }
             if v.depends_on.is_some() != (v.causality == Causality::CalculatedParameter) {
                 return bad("depends_on is given exactly for calculated parameters");

@@ -1,7 +1,7 @@
 //! OUT_DIR/variables.rs: the value-reference table and one enum per (type, causality)
 //! group, so that the glue of src/fmi2 matches every variable exhaustively.
 
-use crate::spec::{Causality, Spec, Start, Type, Variability};
+use crate::spec::{family, Causality, Spec, Start, Type, Variability};
 use std::fmt::Write;
 
 /// The groups, in the order of the generated `Kind` enum.
@@ -20,7 +20,7 @@ const GROUPS: [(Type, Causality, &str); 8] = [
     (Type::Boolean, Causality::Parameter, "BooleanParameter"),
 ];
 
-fn group_of(ty: Type, causality: Causality) -> Option<&'static str> {
+pub fn group_of(ty: Type, causality: Causality) -> Option<&'static str> {
     GROUPS
         .iter()
         .find(|(t, c, _)| *t == ty && *c == causality)
@@ -91,9 +91,39 @@ pub fn rust_table(spec: &Spec, guid: &str) -> Result<String, String> {
 
     let mut sorted: Vec<_> = spec.variable.iter().collect();
     sorted.sort_by_key(|v| v.vr);
+    for (f, name) in ["N_REAL", "N_INTEGER", "N_BOOLEAN"].iter().enumerate() {
+        let n = sorted.iter().filter(|v| family(v.ty) == f).count();
+        writeln!(w, "pub const {name}: usize = {n};").unwrap();
+    }
+    let max_vr = sorted.last().map_or(0, |v| v.vr) as usize;
+    if sorted.len() >= usize::from(u16::MAX) || max_vr > 65_535 {
+        return Err("variables.toml: too many variables or value references above 65535".into());
+    }
+    let mut access = vec!["None".to_owned(); max_vr + 1];
+    for (i, v) in sorted.iter().enumerate() {
+        let part = match v.causality {
+            Causality::Input => "Inputs",
+            Causality::Parameter => "Parameters",
+            Causality::Output | Causality::CalculatedParameter => "Simulation",
+        };
+        access[v.vr as usize] = format!(
+            "Some(Access {{ index: {i}, slot: {}, family: Family::{}, part: Part::{part} }})",
+            spec.slot(v),
+            ["Real", "Integer", "Boolean"][family(v.ty)]
+        );
+    }
+    writeln!(
+        w,
+        "/// How to reach each value reference's value (None: no variable).\n\
+         pub static ACCESS: [Option<Access>; {}] = [{}];",
+        access.len(),
+        access.join(", ")
+    )
+    .unwrap();
     writeln!(w, "/// Every variable, sorted by value reference.").unwrap();
     writeln!(w, "pub static VARIABLES: [Variable; {}] = [", sorted.len()).unwrap();
     for v in sorted {
+        let slot = spec.slot(v);
         let group = group_of(v.ty, v.causality).unwrap();
         let start = match v.start {
             None => "None".to_owned(),
@@ -118,7 +148,7 @@ pub fn rust_table(spec: &Spec, guid: &str) -> Result<String, String> {
         };
         writeln!(
             w,
-            "    Variable {{ name: {:?}, vr: {}, kind: Kind::{group}({group}::{}), \
+            "    Variable {{ name: {:?}, vr: {}, kind: Kind::{group}({group}::{}), slot: {slot}, \
              causality: Causality::{:?}, variability: Variability::{}, start: {start}, \
              min: {}, max: {}, items: {items} }},",
             v.name,

@@ -1,46 +1,8 @@
 //! fmi2DoStep, the input derivatives and the status queries of Co-Simulation.
 
-use super::guard::{self, refuse, with_instance, SET_VALUES, STATUS, STEPPING};
-use super::instance::{Category, Instance, ModelState};
-use super::table::{self, Kind};
-use super::values;
-use crate::model::Torques;
-use crate::simulation::{ContactEvent, SimError};
+use super::guard::with_instance;
+use crate::fmi::{self, refuse, Status, GET_VALUES, SET_VALUES, STATUS, STEPPING};
 use fmi_sys::fmi2::*;
-
-/// currentCommunicationPoint must equal the FMU's time to this fraction of the larger of
-/// |time| and h: a master that sums its step sizes drifts by round-off (about n ulps
-/// after n steps), far below it, while any real mismatch is far above.
-pub const TIME_TOLERANCE: f64 = 1e-9;
-
-fn contact_name(state: i32) -> &'static str {
-    match state {
-        1 => "drive-side contact",
-        -1 => "back-side contact",
-        _ => "separated",
-    }
-}
-
-fn log_event(instance: &Instance, event: &ContactEvent) {
-    let helix = if event.helix == 0 { "left" } else { "right" };
-    let what = if event.to == 0 {
-        "contact loss"
-    } else if event.from == 0 {
-        "impact"
-    } else {
-        "contact change"
-    };
-    instance.log(
-        fmi2Status_fmi2OK,
-        Category::Events,
-        &format!(
-            "t = {} s: {what} on the {helix} helix ({} -> {})",
-            event.time,
-            contact_name(event.from),
-            contact_name(event.to)
-        ),
-    );
-}
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DoStep(
@@ -51,65 +13,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     const F: &str = "fmi2DoStep";
     let (t, h) = (current_communication_point, communication_step_size);
-    unsafe {
-        with_instance(c, F, STEPPING, |instance| {
-            if !(h > 0.0 && h.is_finite()) {
-                let message = format!("communicationStepSize = {h}: it must be positive");
-                return refuse(instance, F, &message);
-            }
-            if !(t + h).is_finite() {
-                let message = format!(
-                    "currentCommunicationPoint + communicationStepSize = {t} + {h} is not finite"
-                );
-                return refuse(instance, F, &message);
-            }
-            let Some(now) = instance.simulation.as_ref().map(|s| s.time()) else {
-                return refuse(instance, F, "no simulation (not initialized)");
-            };
-            if !((t - now).abs() <= TIME_TOLERANCE * now.abs().max(h)) {
-                let message =
-                    format!("currentCommunicationPoint = {t} does not match the FMU's time {now}");
-                return refuse(instance, F, &message);
-            }
-            instance.trace(&format!("{F}(t = {t}, h = {h})"));
-            let Some(simulation) = instance.simulation.as_mut() else {
-                return refuse(instance, F, "no simulation (not initialized)");
-            };
-            // t matches the FMU's time only to the tolerance, so at large times t + h can
-            // fall short of it (h below the resolution of t): the step then ends where the
-            // FMU already is.
-            let result = simulation.advance_to((t + h).max(now));
-            instance.rates = Torques {
-                motor: 0.0,
-                load: 0.0,
-            };
-            match result {
-                Ok(events) => {
-                    instance.last_successful_time = (t + h).max(now);
-                    for event in &events {
-                        log_event(instance, event);
-                    }
-                    fmi2Status_fmi2OK
-                }
-                Err(SimError::Solver { last_time, message }) => {
-                    instance.last_successful_time = last_time;
-                    instance.terminated = true;
-                    instance.state = ModelState::StepFailed;
-                    let status = fmi2Status_fmi2Discard;
-                    let message = format!(
-                        "{F}: step from {t} s to {} s discarded at {last_time} s: {message}",
-                        t + h
-                    );
-                    instance.log(status, Category::StatusWarning, &message);
-                    status
-                }
-                Err(other) => {
-                    instance.state = ModelState::Error;
-                    refuse(instance, F, &other.to_string())
-                }
-            }
-        })
-    }
+    unsafe { with_instance(c, F, STEPPING, |instance| instance.do_step(F, t, h)) }
 }
 
 #[no_mangle]
@@ -126,8 +30,7 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     }
 }
 
-/// First-order derivatives of the torque inputs: the torques ramp linearly within the
-/// next step (given before initialization: within the first step).
+/// First-order derivatives of the torque inputs (docs/fmi.md, "State machine").
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
@@ -140,41 +43,14 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     unsafe {
         with_instance(c, F, SET_VALUES, |instance| {
             let (Some(vrs), Some(orders), Some(values)) = (
-                guard::slice(vr, nvr),
-                guard::slice(order, nvr),
-                guard::slice(value, nvr),
+                fmi::slice(vr, nvr),
+                fmi::slice(order, nvr),
+                fmi::slice(value, nvr),
             ) else {
                 return refuse(instance, F, "NULL value reference, order or value array");
             };
-            let mut rates = instance.rates;
-            for ((&vr, &order), &rate) in vrs.iter().zip(orders).zip(values) {
-                let input = match table::lookup(vr).map(|v| (v, v.kind)) {
-                    Some((_, Kind::RealInput(input))) => input,
-                    Some((v, _)) => {
-                        let message = format!("{} (value reference {vr}) is no input", v.name);
-                        return refuse(instance, F, &message);
-                    }
-                    None => return refuse(instance, F, &format!("unknown value reference {vr}")),
-                };
-                if order != 1 {
-                    let message = format!("order {order}: only first derivatives are taken");
-                    return refuse(instance, F, &message);
-                }
-                if !rate.is_finite() {
-                    return refuse(instance, F, &format!("derivative {rate} is not finite"));
-                }
-                values::set_input(&mut rates, input, rate);
-            }
-            if let (Some(simulation), true) = (
-                instance.simulation.as_mut(),
-                instance.state.is_initialized(),
-            ) {
-                if let Err(e) = simulation.set_torque_rates(rates) {
-                    return refuse(instance, F, &e.to_string());
-                }
-            }
-            instance.rates = rates;
-            fmi2Status_fmi2OK
+            let result = instance.run.set_input_derivatives(vrs, orders, values);
+            fmi::answer(instance, F, result)
         })
     }
 }
@@ -189,7 +65,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     const F: &str = "fmi2GetRealOutputDerivatives";
     unsafe {
-        with_instance(c, F, guard::GET_VALUES, |instance| {
+        with_instance(c, F, GET_VALUES, |instance| {
             refuse(instance, F, "not provided (maxOutputDerivativeOrder = 0)")
         })
     }
@@ -232,8 +108,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
             if value.is_null() {
                 return refuse(instance, F, "value is NULL");
             }
-            *value = instance.last_successful_time;
-            fmi2Status_fmi2OK
+            *value = instance.run.last_successful_time();
+            Status::Ok
         })
     }
 }
@@ -275,8 +151,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
             if value.is_null() {
                 return refuse(instance, F, "value is NULL");
             }
-            *value = instance.terminated as fmi2Boolean;
-            fmi2Status_fmi2OK
+            *value = instance.run.terminated() as fmi2Boolean;
+            Status::Ok
         })
     }
 }

@@ -1,82 +1,22 @@
-//! The checks every exported function makes before it touches an instance: a NULL
-//! component, the state machine, and panics (caught, answered with fmi2Fatal).
+//! What every FMI 2.0 export shares: the status translation, the checked instance behind
+//! a component (`with_instance` of the core, with its answer as an fmi2Status) and the
+//! logger callbacks as the core calls them.
 
-use super::instance::{Instance, ModelState};
+use crate::fmi::{self, Allowed, Instance, Status};
 use fmi_sys::fmi2::*;
-use std::cell::{Cell, RefCell};
-use std::panic::{self, AssertUnwindSafe};
+use std::ffi::{CStr, CString};
 
-thread_local! {
-    static INSIDE_FMU_CALL: Cell<bool> = const { Cell::new(false) };
-    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
-}
-
-/// The default panic hook prints to stderr, which an FMU must not do. This hook keeps
-/// the message of a panic inside an FMI call for the instance's logger, and hands any
-/// other panic (a host that links this crate as a library) to the previous hook.
-///
-/// The hook captures nothing (its box is zero-sized, so it allocates nothing that a
-/// `dlclose` would leak); the previous hook lives in a static instead.
-fn install_panic_hook() {
-    type Hook = Box<dyn Fn(&panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
-    static PREVIOUS: std::sync::OnceLock<Hook> = std::sync::OnceLock::new();
-    fn hook(info: &panic::PanicHookInfo<'_>) {
-        if INSIDE_FMU_CALL.with(Cell::get) {
-            PANIC_MESSAGE.with(|m| *m.borrow_mut() = Some(info.to_string()));
-        } else if let Some(previous) = PREVIOUS.get() {
-            previous(info);
-        }
+pub fn status(s: Status) -> fmi2Status {
+    match s {
+        Status::Ok => fmi2Status_fmi2OK,
+        Status::Warning => fmi2Status_fmi2Warning,
+        Status::Discard => fmi2Status_fmi2Discard,
+        Status::Error => fmi2Status_fmi2Error,
+        Status::Fatal => fmi2Status_fmi2Fatal,
     }
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let _ = PREVIOUS.set(panic::take_hook());
-        panic::set_hook(Box::new(hook));
-    });
 }
 
-/// Runs `body`, turning a panic into `Err(message)`.
-pub fn catch<T>(body: impl FnOnce() -> T) -> Result<T, String> {
-    install_panic_hook();
-    let outer = INSIDE_FMU_CALL.with(|f| f.replace(true));
-    let result = panic::catch_unwind(AssertUnwindSafe(body));
-    INSIDE_FMU_CALL.with(|f| f.set(outer));
-    result.map_err(|_| {
-        PANIC_MESSAGE
-            .with(|m| m.borrow_mut().take())
-            .unwrap_or_else(|| "panic without a message".to_owned())
-    })
-}
-
-/// The states of the FMI 2.0 standard in which a function may be called.
-pub type Allowed = &'static [ModelState];
-
-use ModelState::*;
-pub const ANY_BUT_FATAL: Allowed = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
-pub const SETUP: Allowed = &[Instantiated];
-pub const INIT: Allowed = &[InitializationMode];
-pub const STEPPING: Allowed = &[StepComplete];
-pub const SET_VALUES: Allowed = &[Instantiated, InitializationMode, StepComplete];
-pub const GET_VALUES: Allowed = &[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
-pub const TERMINATE: Allowed = &[StepComplete, StepFailed];
-pub const STATUS: Allowed = &[StepComplete, StepFailed, Terminated];
-
-/// The instance behind `c`, checked: NULL is answered with fmi2Error (there is no logger
-/// to tell), a call in a state the standard does not allow with fmi2Error and a message
-/// naming the function and the state (nothing changes); a panic in `body` makes the
-/// instance fatal and answers fmi2Fatal with its message.
+/// The core's `with_instance` on an FMI 2.0 component.
 ///
 /// # Safety
 /// `c` is NULL or a component returned by fmi2Instantiate and not yet freed.
@@ -84,60 +24,34 @@ pub unsafe fn with_instance(
     c: fmi2Component,
     function: &str,
     allowed: Allowed,
-    body: impl FnOnce(&mut Instance) -> fmi2Status,
+    body: impl FnOnce(&mut Instance) -> Status,
 ) -> fmi2Status {
-    if c.is_null() {
-        return fmi2Status_fmi2Error;
-    }
-    let instance = unsafe { &mut *(c as *mut Instance) };
-    if !allowed.contains(&instance.state) {
-        instance.error(&format!(
-            "{function}: not allowed in state {}",
-            instance.state.name()
-        ));
-        return fmi2Status_fmi2Error;
-    }
-    instance.trace(function);
-    let instance_ptr = c as *mut Instance;
-    match catch(|| body(unsafe { &mut *instance_ptr })) {
-        Ok(status) => status,
-        Err(message) => {
-            let instance = unsafe { &mut *instance_ptr };
-            instance.state = ModelState::Fatal;
-            instance.error(&format!("{function}: internal error: {message}"));
-            fmi2Status_fmi2Fatal
-        }
-    }
+    status(unsafe { fmi::with_instance(c, function, allowed, body) })
 }
 
-/// Logs `message` as an error of `function` and answers fmi2Error.
-pub fn refuse(instance: &Instance, function: &str, message: &str) -> fmi2Status {
-    instance.error(&format!("{function}: {message}"));
-    fmi2Status_fmi2Error
+/// fmi2CallbackFunctions' logger and componentEnvironment.
+pub struct Logger {
+    pub callback: fmi2CallbackLogger,
+    pub environment: fmi2ComponentEnvironment,
 }
 
-/// `n` elements at `ptr` as a slice; NULL is allowed only for `n == 0`.
-///
-/// # Safety
-/// A non-NULL `ptr` points to `n` valid elements.
-pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if ptr.is_null() {
-        None
-    } else {
-        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
-    }
-}
-
-/// # Safety
-/// A non-NULL `ptr` points to `n` writable elements.
-pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if ptr.is_null() {
-        None
-    } else {
-        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+impl fmi::Logger for Logger {
+    fn log(&self, instance_name: &CStr, s: Status, category: &str, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let message = CString::new(message.replace('\0', " ")).expect("no NUL left");
+        let category = CString::new(category).expect("no NUL");
+        // The message goes as data behind "%s": a '%' in it is never a conversion.
+        unsafe {
+            callback(
+                self.environment,
+                instance_name.as_ptr(),
+                status(s),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        };
     }
 }

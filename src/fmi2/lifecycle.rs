@@ -1,10 +1,11 @@
 //! Instantiation, the initialization sequence, termination, reset and logging control.
 
-use super::guard::{self, refuse, with_instance, ANY_BUT_FATAL, INIT, SETUP, TERMINATE};
-use super::instance::{Category, Instance, ModelState};
-use super::table;
+use super::guard::{with_instance, Logger};
+use crate::fmi::{self, refuse, table, Category, Host, Instance, Status};
+use crate::fmi::{ANY_BUT_FATAL, INIT, SETUP, TERMINATE};
+use fmi::Logger as _;
 use fmi_sys::fmi2::*;
-use std::ffi::{CStr, CString};
+use std::ffi::CStr;
 use std::path::PathBuf;
 
 #[no_mangle]
@@ -56,28 +57,6 @@ pub fn parse_file_uri(uri: &str) -> Result<PathBuf, String> {
     Ok(PathBuf::from(std::ffi::OsString::from_vec(decoded)))
 }
 
-/// Logs through the host's callbacks before an instance exists.
-unsafe fn log_instantiation_error(
-    functions: &fmi2CallbackFunctions,
-    name: fmi2String,
-    message: &str,
-) {
-    if let Some(logger) = functions.logger {
-        let message = CString::new(message.replace('\0', " ")).expect("no NUL left");
-        let name = if name.is_null() { c"".as_ptr() } else { name };
-        unsafe {
-            logger(
-                functions.componentEnvironment,
-                name,
-                fmi2Status_fmi2Error,
-                c"logStatusError".as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
-            )
-        };
-    }
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: fmi2String,
@@ -92,11 +71,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
         return std::ptr::null_mut();
     }
     let functions = unsafe { &*functions };
+    let logger = Logger {
+        callback: functions.logger,
+        environment: functions.componentEnvironment,
+    };
+    // Before an instance exists, errors go straight to the host's callback.
     let fail = |message: &str| {
-        unsafe { log_instantiation_error(functions, instance_name, message) };
+        let name = match instance_name.is_null() {
+            true => c"",
+            false => unsafe { CStr::from_ptr(instance_name) },
+        };
+        logger.log(name, Status::Error, table::LOG_CATEGORIES[0], message);
         std::ptr::null_mut()
     };
-    let result = guard::catch(|| {
+    let result = fmi::catch(|| {
         if instance_name.is_null() {
             return Err("fmi2Instantiate: instanceName is NULL".to_owned());
         }
@@ -122,24 +110,24 @@ pub unsafe extern "C" fn fmi2Instantiate(
         } else {
             parse_file_uri(&unsafe { CStr::from_ptr(fmu_resource_location) }.to_string_lossy())
         };
-        let instance = Instance::new(
+        let logger = Box::new(Logger {
+            callback: functions.logger,
+            environment: functions.componentEnvironment,
+        });
+        let host = Host::new(
             name,
             resource.as_ref().ok().cloned(),
-            functions.logger,
-            functions.componentEnvironment,
+            logger,
             logging_on != 0,
         );
-        let note = match (&resource, &instance.resource_dir) {
+        let note = match (&resource, &host.resource_dir) {
             (Err(message), _) => message.clone(),
             (Ok(_), Some(dir)) => format!("resources in {}", dir.display()),
             (Ok(_), None) => String::new(),
         };
-        instance.log(
-            fmi2Status_fmi2OK,
-            Category::All,
-            &format!("fmi2Instantiate: {note}"),
-        );
-        Ok(Box::new(instance))
+        let message = format!("fmi2Instantiate: {note}");
+        host.log(Status::Ok, Category::All, &message);
+        Ok(Box::new(Instance::new(host)))
     });
     match result {
         Ok(Ok(instance)) => Box::into_raw(instance) as fmi2Component,
@@ -154,7 +142,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         return;
     }
     // Dropping runs no model code; a panic here could only come from the allocator.
-    let _ = guard::catch(|| drop(unsafe { Box::from_raw(c as *mut Instance) }));
+    let _ = fmi::catch(|| drop(unsafe { Box::from_raw(c as *mut Instance) }));
 }
 
 #[no_mangle]
@@ -167,33 +155,16 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     const F: &str = "fmi2SetDebugLogging";
     unsafe {
         with_instance(c, F, ANY_BUT_FATAL, |instance| {
-            let Some(names) = guard::slice(categories, n_categories) else {
+            let Some(names) = fmi::slice(categories, n_categories) else {
                 return refuse(instance, F, "categories is NULL");
             };
-            let on = logging_on != 0;
-            let mut indices = Vec::with_capacity(names.len());
-            for &name in names {
-                if name.is_null() {
-                    return refuse(instance, F, "a category name is NULL");
-                }
-                let name = CStr::from_ptr(name).to_string_lossy();
-                match table::LOG_CATEGORIES.iter().position(|c| *c == name) {
-                    Some(i) => indices.push(i),
-                    None => {
-                        let known = table::LOG_CATEGORIES.join(", ");
-                        let message = format!("unknown log category {name:?} (known: {known})");
-                        return refuse(instance, F, &message);
-                    }
-                }
-            }
-            if indices.is_empty() {
-                instance.categories = [on; 4];
-            } else {
-                for i in indices {
-                    instance.categories[i] = on;
-                }
-            }
-            fmi2Status_fmi2OK
+            let names: Vec<_> = names
+                .iter()
+                .map(|&name| (!name.is_null()).then(|| CStr::from_ptr(name).to_string_lossy()))
+                .collect();
+            let names: Vec<Option<&str>> = names.iter().map(|name| name.as_deref()).collect();
+            let result = instance.host.set_debug_logging(logging_on != 0, &names);
+            fmi::answer(instance, F, result)
         })
     }
 }
@@ -210,30 +181,12 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     const F: &str = "fmi2SetupExperiment";
     unsafe {
         with_instance(c, F, SETUP, |instance| {
-            if !start_time.is_finite() {
-                return refuse(
-                    instance,
-                    F,
-                    &format!("startTime = {start_time} is not finite"),
-                );
-            }
-            if stop_time_defined != 0 && !(stop_time >= start_time) {
-                let message = format!("stopTime = {stop_time} is before startTime {start_time}");
-                return refuse(instance, F, &message);
-            }
-            if tolerance_defined != 0 {
-                if !(tolerance > 0.0 && tolerance <= 0.1) {
-                    let message = format!("tolerance = {tolerance}: it must be in (0, 0.1]");
-                    return refuse(instance, F, &message);
-                }
-                // The importer's tolerance is the solver's relative tolerance; a later
-                // fmi2SetReal of solver.rtol overrides it.
-                instance.setup.options.rtol = tolerance;
-            }
-            instance.start_time = start_time;
-            instance.last_successful_time = start_time;
-            instance.simulation = None;
-            fmi2Status_fmi2OK
+            let tolerance = (tolerance_defined != 0).then_some(tolerance);
+            let stop_time = (stop_time_defined != 0).then_some(stop_time);
+            let result = instance
+                .run
+                .setup_experiment(tolerance, start_time, stop_time);
+            fmi::answer(instance, F, result)
         })
     }
 }
@@ -242,36 +195,21 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     unsafe {
         with_instance(c, "fmi2EnterInitializationMode", SETUP, |instance| {
-            instance.state = ModelState::InitializationMode;
-            fmi2Status_fmi2OK
+            instance.run.enter_initialization();
+            Status::Ok
         })
     }
 }
 
-/// Builds the simulation (parameters validated, initial state); a parameter that breaks
-/// a rule is reported with its name and the rule, and the instance goes to `error`.
+/// Builds the simulation; a parameter that breaks a rule is reported with its name and
+/// the rule, and the instance goes to `error`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2ExitInitializationMode";
     unsafe {
         with_instance(c, F, INIT, |instance| {
-            let rates = instance.rates;
-            let result = instance.simulation().and_then(|simulation| {
-                simulation
-                    .set_torque_rates(rates)
-                    .map_err(|e| e.to_string())
-            });
-            match result {
-                Ok(()) => {
-                    instance.last_successful_time = instance.start_time;
-                    instance.state = ModelState::StepComplete;
-                    fmi2Status_fmi2OK
-                }
-                Err(message) => {
-                    instance.state = ModelState::Error;
-                    refuse(instance, F, &message)
-                }
-            }
+            let result = instance.run.exit_initialization();
+            fmi::answer(instance, F, result)
         })
     }
 }
@@ -280,8 +218,8 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     unsafe {
         with_instance(c, "fmi2Terminate", TERMINATE, |instance| {
-            instance.state = ModelState::Terminated;
-            fmi2Status_fmi2OK
+            instance.run.terminate();
+            Status::Ok
         })
     }
 }
@@ -291,7 +229,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     unsafe {
         with_instance(c, "fmi2Reset", ANY_BUT_FATAL, |instance| {
             instance.reset();
-            fmi2Status_fmi2OK
+            Status::Ok
         })
     }
 }

@@ -1,7 +1,7 @@
-//! FMI 2.0 Co-Simulation interface: the `extern "C"` functions of the standard, the
-//! instance state machine, and the value-reference table generated from
-//! `modelDescription/variables.toml`. Thin: it checks arguments and states, translates
-//! value references, calls [`crate::simulation::Simulation`] and logs. No physics.
+//! FMI 2.0 Co-Simulation interface: the `extern "C"` functions of the standard. Thin:
+//! each translates its arguments from the C types (NULL pointers, counts, fmi2Boolean,
+//! statuses), checks what is FMI-2-specific, and calls the shared core [`crate::fmi`]
+//! (instance, state machine, values, steps, FMU states, logging). No physics.
 //!
 //! Every function of the FMI 2.0 common and Co-Simulation API, and of Model Exchange
 //! (answered with fmi2Error), is exported; its signature is checked below against the
@@ -17,11 +17,11 @@ mod access;
 mod cosim;
 mod fmu_state;
 mod guard;
-mod instance;
 mod lifecycle;
-pub mod table;
 mod unsupported;
-mod values;
+
+/// The value-reference table (kept at this path for the tests and examples).
+pub use crate::fmi::table;
 
 pub use access::*;
 pub use cosim::*;

@@ -1,7 +1,8 @@
 //! The functions this Co-Simulation FMU exports but does not support: those of Model
 //! Exchange and the directional derivatives. Each answers fmi2Error with a message.
 
-use super::guard::{refuse, with_instance, ANY_BUT_FATAL};
+use super::guard::with_instance;
+use crate::fmi::{refuse, ANY_BUT_FATAL};
 use fmi_sys::fmi2::*;
 
 unsafe fn model_exchange_only(c: fmi2Component, function: &'static str) -> fmi2Status {

@@ -1,0 +1,212 @@
+//! Getting and setting values by value reference: the checks that belong to the
+//! interface, the cache of the current state's values, and the translation to the setup
+//! and the simulation.
+
+use super::cache::Cache;
+use super::instance::Run;
+use super::table::{self, Causality, Family, Kind, Part, Variable};
+use super::values;
+use crate::model::Torques;
+
+pub fn variable(vr: u32) -> Result<&'static Variable, String> {
+    table::lookup(vr).ok_or_else(|| format!("unknown value reference {vr}"))
+}
+
+pub fn wrong_type(v: &Variable, asked: &str) -> String {
+    let article = |name: &str| if name == "Integer" { "n" } else { "" };
+    let is = table::type_name(v.kind);
+    format!(
+        "value reference {} ({}) is a{} {is}, not a{} {asked}",
+        v.vr,
+        v.name,
+        article(is),
+        article(asked),
+    )
+}
+
+/// A value to be set, checked against its variable.
+#[derive(Clone, Copy)]
+pub enum Value {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+}
+
+impl Run {
+    /// Reads the values of `vrs` into `out` (of the same length) through `pick`, which
+    /// takes a variable's value from the cache by its slot. Every reference is checked
+    /// (known, of `family`, its value available) before anything is written, so an
+    /// error leaves `out` untouched.
+    pub fn get<T>(
+        &mut self,
+        family: Family,
+        vrs: &[u32],
+        out: &mut [T],
+        pick: impl Fn(&Cache, usize) -> T,
+    ) -> Result<(), String> {
+        for &vr in vrs {
+            let a = table::access(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            if a.family != family {
+                let v = &table::VARIABLES[usize::from(a.index)];
+                return Err(wrong_type(v, family.name()));
+            }
+            if !self.cache.has(a.part) {
+                self.fill(a.part)?;
+            }
+        }
+        for (value, &vr) in out.iter_mut().zip(vrs) {
+            let slot = table::access(vr).map_or(0, |a| usize::from(a.slot));
+            *value = pick(&self.cache, slot);
+        }
+        Ok(())
+    }
+
+    fn fill(&mut self, part: Part) -> Result<(), String> {
+        match part {
+            Part::Parameters => self.cache.fill_parameters(&self.setup),
+            Part::Inputs => {
+                let torques = self.torques();
+                self.cache.fill_inputs(&torques);
+            }
+            Part::Simulation => {
+                self.simulation()?;
+                let simulation = self.simulation.as_ref().expect("built above");
+                self.cache.fill_simulation(simulation, self.static_force);
+            }
+        }
+        Ok(())
+    }
+
+    /// The torque inputs now: the simulation's once initialized, else those set so far.
+    fn torques(&self) -> Torques {
+        match &self.simulation {
+            Some(s) if self.state.is_initialized() => s.torques(),
+            _ => self.setup.torques,
+        }
+    }
+
+    /// Sets `values` (converted by `convert`) at `vrs`. All are checked before any is
+    /// set: a refused call changes nothing.
+    pub fn set<T: Copy>(
+        &mut self,
+        family: Family,
+        vrs: &[u32],
+        values: &[T],
+        convert: impl Fn(T) -> Value,
+    ) -> Result<(), String> {
+        let mut checked = Vec::with_capacity(vrs.len());
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let value = convert(value);
+            let v = variable(vr)?;
+            if Family::of(v.kind) != family {
+                return Err(wrong_type(v, family.name()));
+            }
+            self.check_settable(v)?;
+            check_value(v, value)?;
+            checked.push((v, value));
+        }
+        for (v, value) in checked {
+            self.apply(v, value)?;
+        }
+        Ok(())
+    }
+
+    /// Whether `v` may be set now (FMI 2.0: fixed parameters before the end of
+    /// initialization, inputs also while stepping).
+    fn check_settable(&self, v: &Variable) -> Result<(), String> {
+        let state = self.state;
+        match v.causality {
+            Causality::Input => Ok(()),
+            Causality::Parameter if !state.is_initialized() => Ok(()),
+            Causality::Parameter => Err(format!(
+                "{} (value reference {}) is a fixed parameter: it cannot be set in state {}",
+                v.name,
+                v.vr,
+                state.name()
+            )),
+            Causality::Output | Causality::CalculatedParameter => Err(format!(
+                "{} (value reference {}) is {}: it cannot be set",
+                v.name,
+                v.vr,
+                if v.causality == Causality::Output {
+                    "an output"
+                } else {
+                    "a calculated parameter"
+                }
+            )),
+        }
+    }
+
+    fn apply(&mut self, v: &Variable, value: Value) -> Result<(), String> {
+        use Value::*;
+        if let (Kind::RealInput(var), Real(x)) = (v.kind, value) {
+            if self.state.is_initialized() {
+                let simulation = self.simulation.as_mut().ok_or("no simulation")?;
+                let mut torques = simulation.torques();
+                values::set_input(&mut torques, var, x);
+                simulation.set_torques(torques).map_err(|e| e.to_string())?;
+                // set_torques clears the ramp, and so the derivatives given so far.
+                self.rates = Torques {
+                    motor: 0.0,
+                    load: 0.0,
+                };
+                self.simulation_changed();
+            } else {
+                values::set_input(&mut self.setup.torques, var, x);
+                self.setup_changed();
+            }
+            return Ok(());
+        }
+        let setup = &mut self.setup;
+        match (v.kind, value) {
+            (Kind::RealParameter(var), Real(x)) => values::set_real_parameter(setup, var, x),
+            (Kind::IntegerParameter(var), Integer(i)) => {
+                values::set_integer_parameter(setup, var, i)
+            }
+            (Kind::EnumerationParameter(var), Integer(i)) => {
+                values::set_enumeration_parameter(setup, var, i);
+            }
+            (Kind::BooleanParameter(var), Boolean(b)) => {
+                values::set_boolean_parameter(setup, var, b)
+            }
+            _ => return Err(format!("{} cannot take this value", v.name)),
+        }
+        self.setup_changed();
+        Ok(())
+    }
+}
+
+/// The checks that belong to the interface: finite Reals, non-negative Integers (the
+/// model's counts are unsigned) and Enumeration items. The physical rules (ranges,
+/// K_ma < K_mn, ...) are the model's, reported by fmi2ExitInitializationMode.
+fn check_value(v: &Variable, value: Value) -> Result<(), String> {
+    match (v.kind, value) {
+        (_, Value::Real(x)) if !x.is_finite() => {
+            Err(format!("{} = {x}: the value must be finite", v.name))
+        }
+        (Kind::EnumerationParameter(_), Value::Integer(i)) => {
+            if v.items.iter().any(|(_, item)| i64::from(*item) == i) {
+                Ok(())
+            } else {
+                let items: Vec<String> =
+                    v.items.iter().map(|(n, i)| format!("{i} ({n})")).collect();
+                Err(format!("{} = {i}: not one of {}", v.name, items.join(", ")))
+            }
+        }
+        (_, Value::Integer(i)) if i < 0 => {
+            Err(format!("{} = {i}: the value cannot be negative", v.name))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// This FMU has no String variables: the first reference is refused (unknown, or of
+/// another type); none is no error.
+pub fn refuse_strings(vrs: &[u32]) -> Result<(), String> {
+    match vrs.first() {
+        None => Ok(()),
+        Some(&vr) => Err(variable(vr)
+            .map(|v| wrong_type(v, "String"))
+            .unwrap_or_else(|e| e)),
+    }
+}

@@ -1,0 +1,202 @@
+//! The life of a run: setting up the experiment, initialization, steps, input
+//! derivatives and termination. Each takes arguments already translated from the
+//! interface's types; `function` names the export in messages.
+
+use super::guard::refuse;
+use super::instance::{Instance, Run};
+use super::machine::{Category, ModelState, Status};
+use super::table::{self, Kind};
+use super::values;
+use crate::model::Torques;
+use crate::simulation::{ContactEvent, SimError};
+
+/// currentCommunicationPoint must equal the FMU's time to this fraction of the larger of
+/// |time| and h: a master that sums its step sizes drifts by round-off (about n ulps
+/// after n steps), far below it, while any real mismatch is far above.
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+impl Run {
+    /// `tolerance` (when defined) is the solver's relative tolerance; a later set of
+    /// solver.rtol overrides it. The stop time is accepted but not enforced.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<(), String> {
+        if !start_time.is_finite() {
+            return Err(format!("startTime = {start_time} is not finite"));
+        }
+        if let Some(stop_time) = stop_time.filter(|stop| !(*stop >= start_time)) {
+            return Err(format!(
+                "stopTime = {stop_time} is before startTime {start_time}"
+            ));
+        }
+        if let Some(tolerance) = tolerance {
+            if !(tolerance > 0.0 && tolerance <= 0.1) {
+                return Err(format!("tolerance = {tolerance}: it must be in (0, 0.1]"));
+            }
+            self.setup.options.rtol = tolerance;
+        }
+        self.start_time = start_time;
+        self.last_successful_time = start_time;
+        self.setup_changed();
+        Ok(())
+    }
+
+    pub fn enter_initialization(&mut self) {
+        self.state = ModelState::InitializationMode;
+    }
+
+    /// Builds the simulation (parameters validated, initial state); a parameter that
+    /// breaks a rule is reported with its name and the rule, and the run goes to `error`.
+    pub fn exit_initialization(&mut self) -> Result<(), String> {
+        let rates = self.rates;
+        let result = self.simulation().and_then(|simulation| {
+            simulation
+                .set_torque_rates(rates)
+                .map_err(|e| e.to_string())
+        });
+        self.simulation_changed();
+        match result {
+            Ok(()) => {
+                self.last_successful_time = self.start_time;
+                self.state = ModelState::StepComplete;
+                Ok(())
+            }
+            Err(message) => {
+                self.state = ModelState::Error;
+                Err(message)
+            }
+        }
+    }
+
+    pub fn terminate(&mut self) {
+        self.state = ModelState::Terminated;
+    }
+
+    /// First-order derivatives of the torque inputs: the torques ramp linearly within
+    /// the next step (given before initialization: within the first step).
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        derivatives: &[f64],
+    ) -> Result<(), String> {
+        let mut rates = self.rates;
+        for ((&vr, &order), &rate) in vrs.iter().zip(orders).zip(derivatives) {
+            let input = match table::lookup(vr).map(|v| (v, v.kind)) {
+                Some((_, Kind::RealInput(input))) => input,
+                Some((v, _)) => {
+                    return Err(format!("{} (value reference {vr}) is no input", v.name))
+                }
+                None => return Err(format!("unknown value reference {vr}")),
+            };
+            if order != 1 {
+                return Err(format!("order {order}: only first derivatives are taken"));
+            }
+            if !rate.is_finite() {
+                return Err(format!("derivative {rate} is not finite"));
+            }
+            values::set_input(&mut rates, input, rate);
+        }
+        if let (Some(simulation), true) = (self.simulation.as_mut(), self.state.is_initialized()) {
+            simulation
+                .set_torque_rates(rates)
+                .map_err(|e| e.to_string())?;
+            self.simulation_changed();
+        }
+        self.rates = rates;
+        Ok(())
+    }
+}
+
+impl Instance {
+    /// A communication step from `t` (the FMU's time, to `TIME_TOLERANCE`) to `t + h`.
+    /// A solver failure discards the step: `stepFailed`, the last accepted time kept.
+    pub fn do_step(&mut self, function: &str, t: f64, h: f64) -> Status {
+        if !(h > 0.0 && h.is_finite()) {
+            let message = format!("communicationStepSize = {h}: it must be positive");
+            return refuse(self, function, &message);
+        }
+        if !(t + h).is_finite() {
+            let message = format!(
+                "currentCommunicationPoint + communicationStepSize = {t} + {h} is not finite"
+            );
+            return refuse(self, function, &message);
+        }
+        let Some(now) = self.run.simulation.as_ref().map(|s| s.time()) else {
+            return refuse(self, function, "no simulation (not initialized)");
+        };
+        if !((t - now).abs() <= TIME_TOLERANCE * now.abs().max(h)) {
+            let message =
+                format!("currentCommunicationPoint = {t} does not match the FMU's time {now}");
+            return refuse(self, function, &message);
+        }
+        self.host.trace(&format!("{function}(t = {t}, h = {h})"));
+        let run = &mut self.run;
+        let Some(simulation) = run.simulation.as_mut() else {
+            return refuse(self, function, "no simulation (not initialized)");
+        };
+        // t matches the FMU's time only to the tolerance, so at large times t + h can
+        // fall short of it (h below the resolution of t): the step then ends where the
+        // FMU already is.
+        let result = simulation.advance_to((t + h).max(now));
+        run.simulation_changed();
+        run.rates = Torques {
+            motor: 0.0,
+            load: 0.0,
+        };
+        match result {
+            Ok(events) => {
+                run.last_successful_time = (t + h).max(now);
+                for event in &events {
+                    self.log_event(event);
+                }
+                Status::Ok
+            }
+            Err(SimError::Solver { last_time, message }) => {
+                run.last_successful_time = last_time;
+                run.terminated = true;
+                run.state = ModelState::StepFailed;
+                let message = format!(
+                    "{function}: step from {t} s to {} s discarded at {last_time} s: {message}",
+                    t + h
+                );
+                self.host
+                    .log(Status::Discard, Category::StatusWarning, &message);
+                Status::Discard
+            }
+            Err(other) => {
+                run.state = ModelState::Error;
+                refuse(self, function, &other.to_string())
+            }
+        }
+    }
+
+    fn log_event(&self, event: &ContactEvent) {
+        let helix = if event.helix == 0 { "left" } else { "right" };
+        let what = if event.to == 0 {
+            "contact loss"
+        } else if event.from == 0 {
+            "impact"
+        } else {
+            "contact change"
+        };
+        let message = format!(
+            "t = {} s: {what} on the {helix} helix ({} -> {})",
+            event.time,
+            contact_name(event.from),
+            contact_name(event.to)
+        );
+        self.host.log(Status::Ok, Category::Events, &message);
+    }
+}
+
+fn contact_name(state: i32) -> &'static str {
+    match state {
+        1 => "drive-side contact",
+        -1 => "back-side contact",
+        _ => "separated",
+    }
+}

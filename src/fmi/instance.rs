@@ -1,0 +1,216 @@
+//! One FMU instance: its `Host` (what the importer gave at instantiation: name, logger,
+//! resource folder, and the log categories it enabled) and its `Run` (everything a saved
+//! FMU state holds). No globals, so instances are independent.
+
+use super::cache::Cache;
+use super::machine::{Category, ModelState, Status};
+use super::table::{self, Kind, Start};
+use super::values::{self, Setup};
+use crate::model::{Params, Torques};
+use crate::simulation::{Simulation, SolverOptions};
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+
+/// The importer's logger callback and its environment, in the form of one interface
+/// version (the core calls it only for an enabled category).
+pub trait Logger {
+    fn log(&self, instance_name: &CStr, status: Status, category: &str, message: &str);
+}
+
+/// What the importer gave the instance; it outlives fmi2Reset and FMU-state changes.
+pub struct Host {
+    pub name: CString,
+    /// The resource location as a directory (None if the host gave none or no `file:`).
+    pub resource_dir: Option<PathBuf>,
+    /// The logger callbacks with the component environment they are called with.
+    logger: Box<dyn Logger>,
+    /// Enabled log categories, indexed by `Category`.
+    pub categories: [bool; table::LOG_CATEGORIES.len()],
+}
+
+impl Host {
+    pub fn new(
+        name: CString,
+        resource_dir: Option<PathBuf>,
+        logger: Box<dyn Logger>,
+        logging_on: bool,
+    ) -> Host {
+        Host {
+            name,
+            resource_dir,
+            logger,
+            // Errors are always reported (the host needs them most); debug categories
+            // follow loggingOn.
+            categories: [true, logging_on, logging_on, logging_on],
+        }
+    }
+
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if self.categories[category as usize] {
+            let name = table::LOG_CATEGORIES[category as usize];
+            self.logger.log(&self.name, status, name, message);
+        }
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(Status::Error, Category::StatusError, message);
+    }
+
+    pub fn trace(&self, message: &str) {
+        self.log(Status::Ok, Category::All, message);
+    }
+
+    /// Turns the named categories (none: all) on or off; an unknown or missing (None)
+    /// name changes nothing.
+    pub fn set_debug_logging(&mut self, on: bool, names: &[Option<&str>]) -> Result<(), String> {
+        let mut indices = Vec::with_capacity(names.len());
+        for &name in names {
+            let name = name.ok_or("a category name is NULL")?;
+            match table::LOG_CATEGORIES.iter().position(|c| *c == name) {
+                Some(i) => indices.push(i),
+                None => {
+                    let known = table::LOG_CATEGORIES.join(", ");
+                    return Err(format!("unknown log category {name:?} (known: {known})"));
+                }
+            }
+        }
+        if indices.is_empty() {
+            self.categories = [on; table::LOG_CATEGORIES.len()];
+        }
+        for i in indices {
+            self.categories[i] = on;
+        }
+        Ok(())
+    }
+}
+
+/// Everything a saved FMU state holds: a get is a clone, a set puts the clone back, and
+/// fmi2Reset is `Run::default()`.
+#[derive(Clone)]
+pub struct Run {
+    pub(super) state: ModelState,
+    pub(super) setup: Setup,
+    pub(super) start_time: f64,
+    /// Input derivatives given since the last step (N m/s), applied to the next step.
+    pub(super) rates: Torques,
+    /// Built from `setup` at the first read in initialization mode, or at
+    /// fmi2ExitInitializationMode; dropped whenever the setup changes before that.
+    pub(super) simulation: Option<Simulation>,
+    /// F_st at the motor torque the simulation was built with.
+    pub(super) static_force: f64,
+    pub(super) last_successful_time: f64,
+    /// Set when a step was discarded: the FMU cannot continue from there.
+    pub(super) terminated: bool,
+    /// The values of this state, computed at the first read after a change.
+    pub(super) cache: Cache,
+}
+
+impl Default for Run {
+    /// Just instantiated, with the start values.
+    fn default() -> Run {
+        Run {
+            state: ModelState::Instantiated,
+            setup: start_setup(),
+            start_time: 0.0,
+            rates: Torques {
+                motor: 0.0,
+                load: 0.0,
+            },
+            simulation: None,
+            static_force: f64::NAN,
+            last_successful_time: 0.0,
+            terminated: false,
+            cache: Cache::default(),
+        }
+    }
+}
+
+impl Run {
+    pub fn state(&self) -> ModelState {
+        self.state
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    /// The simulation, built from the setup if there is none yet.
+    pub(super) fn simulation(&mut self) -> Result<&mut Simulation, String> {
+        if self.simulation.is_none() {
+            let s = &self.setup;
+            let simulation =
+                Simulation::new(s.params.clone(), s.options, s.torques, self.start_time)
+                    .map_err(|e| e.to_string())?;
+            self.static_force = simulation.outputs().mesh[0].static_force;
+            self.simulation = Some(simulation);
+        }
+        Ok(self.simulation.as_mut().expect("built above"))
+    }
+
+    /// The setup changed: the simulation built from it (if not initialized yet) and
+    /// every cached value are stale.
+    pub(super) fn setup_changed(&mut self) {
+        self.simulation = None;
+        self.cache = Cache::default();
+    }
+
+    /// The simulation's time, states or inputs changed: its cached values are stale.
+    pub(super) fn simulation_changed(&mut self) {
+        self.cache.forget_simulation();
+    }
+}
+
+pub struct Instance {
+    pub host: Host,
+    pub run: Run,
+}
+
+impl Instance {
+    pub fn new(host: Host) -> Instance {
+        Instance {
+            host,
+            run: Run::default(),
+        }
+    }
+
+    /// fmi2Reset: back to the just-instantiated state with the start values; the host
+    /// (name, logger, logging categories) stays.
+    pub fn reset(&mut self) {
+        self.run = Run::default();
+    }
+}
+
+/// The start values of variables.toml applied to the model's defaults (a unit test
+/// checks that they agree, so the XML never promises what the model does not use).
+pub fn start_setup() -> Setup {
+    let mut setup = Setup {
+        params: Params::default(),
+        options: SolverOptions::default(),
+        torques: Torques::default(),
+    };
+    for v in &table::VARIABLES {
+        match (v.kind, v.start) {
+            (Kind::RealInput(var), Some(Start::Real(x))) => {
+                values::set_input(&mut setup.torques, var, x)
+            }
+            (Kind::RealParameter(var), Some(Start::Real(x))) => {
+                values::set_real_parameter(&mut setup, var, x)
+            }
+            (Kind::IntegerParameter(var), Some(Start::Integer(i))) => {
+                values::set_integer_parameter(&mut setup, var, i)
+            }
+            (Kind::EnumerationParameter(var), Some(Start::Integer(i))) => {
+                values::set_enumeration_parameter(&mut setup, var, i);
+            }
+            (Kind::BooleanParameter(var), Some(Start::Boolean(b))) => {
+                values::set_boolean_parameter(&mut setup, var, b)
+            }
+            _ => {}
+        }
+    }
+    setup
+}

@@ -1,0 +1,28 @@
+//! The FMI core every interface version shares: the variable table generated from
+//! `modelDescription/variables.toml` and the glue to the model, the instance (`Host` +
+//! `Run`), the state machine and its masks named by role, logging, the cache of the
+//! current state's values, the life of a run (setup, initialization, steps) and the
+//! FMU-state envelope. No `extern "C"` and no interface types: `crate::fmi2` (and the
+//! interfaces to come) translate their arguments, check what is theirs, and call this.
+
+mod access;
+mod cache;
+mod cosim;
+mod fmu_state;
+mod guard;
+mod instance;
+mod machine;
+pub mod table;
+pub mod values;
+
+pub use access::{refuse_strings, Value};
+pub use cache::Cache;
+pub use cosim::TIME_TOLERANCE;
+pub use fmu_state::{deserialize, serialize};
+pub use guard::{answer, catch, refuse, slice, slice_mut, with_instance};
+pub use instance::{start_setup, Host, Instance, Logger, Run};
+pub use machine::*;
+pub use table::Family;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,88 @@
+//! Unit tests of the core's pure parts (the exports are tested through the packaged FMU
+//! in tests/fmu_*.rs).
+
+use super::table::{self, Kind};
+use super::{start_setup, with_instance, Host, Instance, ModelState, Status, ANY_BUT_FATAL};
+use crate::model::{Params, Torques};
+use crate::simulation::SolverOptions;
+
+/// The start values of the model description are the model's own defaults: the XML
+/// never promises a default the model does not use.
+#[test]
+fn start_values_are_the_model_defaults() {
+    let setup = start_setup();
+    assert_eq!(setup.params, Params::default());
+    assert_eq!(setup.options, SolverOptions::default());
+    assert_eq!(setup.torques, Torques::default());
+}
+
+#[test]
+fn table_is_sorted_and_complete() {
+    assert!(table::VARIABLES.windows(2).all(|w| w[0].vr < w[1].vr));
+    assert!(table::VARIABLES
+        .iter()
+        .all(|v| table::lookup(v.vr).is_some_and(|found| found.vr == v.vr)));
+    assert!(table::lookup(0).is_none() && table::lookup(u32::MAX).is_none());
+    let count = |f: fn(Kind) -> bool| table::VARIABLES.iter().filter(|v| f(v.kind)).count();
+    // docs/model.md section 7: 2 x 9 per helix (with the deflection rate), 2 totals, 4
+    // speeds/angles, 12 coordinates, 12 p, 8 reactions; section 8: 36 parameters and 4
+    // options; 3 solver options.
+    assert_eq!(
+        count(|k| matches!(k, Kind::RealOutput(_) | Kind::IntegerOutput(_))),
+        56
+    );
+    let parameters = count(|k| {
+        matches!(
+            k,
+            Kind::RealParameter(_)
+                | Kind::IntegerParameter(_)
+                | Kind::EnumerationParameter(_)
+                | Kind::BooleanParameter(_)
+        )
+    });
+    assert_eq!(parameters, 36 + 4 + 3);
+    assert_eq!(count(|k| matches!(k, Kind::RealInput(_))), 2);
+    assert_eq!(count(|k| matches!(k, Kind::RealCalculated(_))), 8);
+}
+
+struct Silent;
+
+impl super::Logger for Silent {
+    fn log(&self, _: &std::ffi::CStr, _: Status, _: &str, _: &str) {}
+}
+
+/// A panic inside an export is caught: the call answers Fatal, the instance is fatal and
+/// refuses further calls.
+#[test]
+fn panic_becomes_fatal() {
+    let host = Host::new(c"unit".to_owned(), None, Box::new(Silent), false);
+    let c = Box::into_raw(Box::new(Instance::new(host))) as *mut std::ffi::c_void;
+    let status = unsafe { with_instance(c, "fmi2Test", ANY_BUT_FATAL, |_| panic!("boom")) };
+    assert_eq!(status, Status::Fatal);
+    let instance = unsafe { Box::from_raw(c as *mut Instance) };
+    assert_eq!(instance.run.state(), ModelState::Fatal);
+    let c = Box::into_raw(instance) as *mut std::ffi::c_void;
+    let status = unsafe { with_instance(c, "fmi2Test", ANY_BUT_FATAL, |_| Status::Ok) };
+    assert_eq!(status, Status::Error);
+    drop(unsafe { Box::from_raw(c as *mut Instance) });
+}
+
+#[test]
+fn caught_panic_keeps_its_message() {
+    let result: Result<(), String> = super::catch(|| panic!("mesh went {}", "wrong"));
+    assert!(result.unwrap_err().contains("mesh went wrong"));
+}
+
+/// A saved state is the run: serialized and read back, it serializes to the same bytes.
+#[test]
+fn serialized_run_reads_back() {
+    let run = super::Run::default();
+    let bytes = super::serialize(&run);
+    let back = super::deserialize(&bytes).expect("reads back");
+    assert_eq!(super::serialize(&back), bytes);
+    let refusal = |bytes: &[u8]| super::deserialize(bytes).err().unwrap_or_default();
+    assert!(refusal(&bytes[..bytes.len() - 1]).contains("header says"));
+    let mut foreign = bytes.clone();
+    foreign[0] ^= 1;
+    assert!(refusal(&foreign).contains("bad magic"));
+}

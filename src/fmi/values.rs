@@ -1,0 +1,163 @@
+//! The glue between the generated variable enums and the model. Inputs, outputs and
+//! calculated parameters: one hand-written exhaustive `match` per group, so a variable
+//! added to variables.toml without its line here does not compile. Parameters: generated
+//! from variables.toml (`field`, OUT_DIR/glue.rs), through the two traits below, as are
+//! the fills of the value cache (one statement per variable).
+
+use super::cache::Cache;
+use super::table::{
+    BooleanParameter, EnumerationParameter, IntegerOutput, IntegerParameter, RealCalculated,
+    RealInput, RealOutput, RealParameter,
+};
+use crate::model::{Geometry, Outputs, Params, Torques};
+use crate::simulation::SolverOptions;
+
+/// What the parameters and options of one instance are set to (before and after the
+/// simulation is built).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup {
+    pub params: Params,
+    pub options: SolverOptions,
+    pub torques: Torques,
+}
+
+#[inline(always)]
+pub fn input(torques: &Torques, var: RealInput) -> f64 {
+    match var {
+        RealInput::MotorTorque => torques.motor,
+        RealInput::LoadTorque => torques.load,
+    }
+}
+
+pub fn set_input(torques: &mut Torques, var: RealInput, value: f64) {
+    match var {
+        RealInput::MotorTorque => torques.motor = value,
+        RealInput::LoadTorque => torques.load = value,
+    }
+}
+
+#[inline(always)]
+pub fn output(o: &Outputs, var: RealOutput) -> f64 {
+    use RealOutput::*;
+    let [l, r] = &o.mesh;
+    let b = &o.bearings;
+    match var {
+        MeshLeftF => l.force,
+        MeshLeftFy => l.force_y,
+        MeshLeftFz => l.force_z,
+        MeshLeftKv => l.dynamic_factor,
+        MeshLeftDelta => l.deflection,
+        MeshLeftDeltaDot => l.deflection_rate,
+        MeshLeftDte => l.dte,
+        MeshLeftK => l.stiffness,
+        MeshRightF => r.force,
+        MeshRightFy => r.force_y,
+        MeshRightFz => r.force_z,
+        MeshRightKv => r.dynamic_factor,
+        MeshRightDelta => r.deflection,
+        MeshRightDeltaDot => r.deflection_rate,
+        MeshRightDte => r.dte,
+        MeshRightK => r.stiffness,
+        MeshFy => o.force_y_total,
+        MeshFz => o.force_z_net,
+        PinionW => o.pinion_speed,
+        PinionPhi => o.pinion_angle,
+        GearW => o.gear_speed,
+        GearPhi => o.gear_angle,
+        PinionLeftY => o.coordinates[0],
+        PinionLeftZ => o.coordinates[1],
+        PinionLeftTh => o.coordinates[2],
+        PinionRightY => o.coordinates[3],
+        PinionRightZ => o.coordinates[4],
+        PinionRightTh => o.coordinates[5],
+        GearLeftY => o.coordinates[6],
+        GearLeftZ => o.coordinates[7],
+        GearLeftTh => o.coordinates[8],
+        GearRightY => o.coordinates[9],
+        GearRightZ => o.coordinates[10],
+        GearRightTh => o.coordinates[11],
+        P1 => o.p[0],
+        P2 => o.p[1],
+        P3 => o.p[2],
+        P4 => o.p[3],
+        P5 => o.p[4],
+        P6 => o.p[5],
+        P7 => o.p[6],
+        P8 => o.p[7],
+        P9 => o.p[8],
+        P10 => o.p[9],
+        P11 => o.p[10],
+        P12 => o.p[11],
+        BearingPinionLeftFy => b.pinion_fy[0],
+        BearingPinionLeftFz => b.pinion_fz[0],
+        BearingPinionRightFy => b.pinion_fy[1],
+        BearingPinionRightFz => b.pinion_fz[1],
+        BearingGearLeftFy => b.gear_fy[0],
+        BearingGearLeftFz => b.gear_fz[0],
+        BearingGearRightFy => b.gear_fy[1],
+        BearingGearRightFz => b.gear_fz[1],
+    }
+}
+
+#[inline(always)]
+pub fn integer_output(o: &Outputs, var: IntegerOutput) -> i32 {
+    match var {
+        IntegerOutput::MeshLeftContact => o.mesh[0].contact,
+        IntegerOutput::MeshRightContact => o.mesh[1].contact,
+    }
+}
+
+/// `static_force` is F_st at the motor torque of the initialization (a calculated
+/// parameter stays fixed after it).
+#[inline(always)]
+pub fn calculated(g: &Geometry, static_force: f64, var: RealCalculated) -> f64 {
+    match var {
+        RealCalculated::PinionReferenceRadius => g.r_pinion,
+        RealCalculated::GearReferenceRadius => g.r_gear,
+        RealCalculated::PinionBaseRadius => g.rb_pinion,
+        RealCalculated::GearBaseRadius => g.rb_gear,
+        RealCalculated::EquivalentMass => g.m_e,
+        RealCalculated::NaturalFrequency => g.w_n,
+        RealCalculated::MeshFrequency => g.w_h,
+        RealCalculated::StaticForce => static_force,
+    }
+}
+
+/// An Integer parameter's field: an unsigned count (set-time checks refuse negative
+/// values; larger than the field holds saturates).
+pub trait IntegerField {
+    fn get(&self) -> i64;
+    fn set(&mut self, value: i64);
+}
+
+impl IntegerField for u32 {
+    fn get(&self) -> i64 {
+        i64::from(*self)
+    }
+    fn set(&mut self, value: i64) {
+        *self = (value.max(0) as u64).min(u64::from(u32::MAX)) as u32;
+    }
+}
+
+impl IntegerField for u64 {
+    fn get(&self) -> i64 {
+        *self as i64
+    }
+    fn set(&mut self, value: i64) {
+        *self = value.max(0) as u64;
+    }
+}
+
+/// The Rust enum of an Enumeration type: its items' values (1, 2, ...) of variables.toml.
+/// The impls are generated, one exhaustive `match` each way.
+pub trait Item: Sized {
+    fn value(self) -> i64;
+    fn from_value(value: i64) -> Option<Self>;
+}
+
+/// An Integer value as fmi2Integer holds it.
+pub fn saturate(wide: i64) -> i32 {
+    wide.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+}
+
+include!(concat!(env!("OUT_DIR"), "/glue.rs"));
