@@ -60,8 +60,11 @@ impl<const N: usize> Integrator<N> {
                 let n_events = S::N_EVENTS;
                 let mut g = [0.0; MAX_EVENTS];
                 sys.events(self.t, &self.y, &mut g[..n_events]);
+                // A function that just fired keeps the side it crossed to even when
+                // redefined: it sits at round-off from zero.
+                let reread = redefined & !mask;
                 let fresh = sign_bits(&g[..n_events]);
-                self.event_signs = Some((fresh & redefined) | (flipped & !redefined));
+                self.event_signs = Some((fresh & reread) | (flipped & !reread));
             }
             // The last step's continuous extension ends in the old modes' derivative.
             self.last_step = None;

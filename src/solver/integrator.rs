@@ -413,11 +413,31 @@ impl<const N: usize> Integrator<N> {
             let mut missed = 0u32;
             // Events to locate in this step: all that changed sign, except those that a
             // refined step was aimed at (they are at its end, whatever round-off says).
-            let to_locate = if refined {
+            let mut to_locate = if refined {
                 crossed & !expected
             } else {
                 crossed
             };
+            // Functions that fired where this step began and end it on their old side:
+            // round-off if they are located at either end (a step of a few ulps after
+            // simultaneous events), a real return (a contact force that grazed zero and
+            // came back) if inside the step.
+            // Not after steps of a few ulps between simultaneous events, whose end signs
+            // are round-off whatever the location says.
+            let back = if n_events > 0 && h > 1e-6 * self.h {
+                let signs = self.event_signs.unwrap_or(0);
+                (sign_bits(&g_new[..n_events]) ^ signs) & self.fired_here & !expected
+            } else {
+                0
+            };
+            if back != 0
+                && matches!(
+                    self.locate_first(sys, h, t1, back, &g_new),
+                    Located::Inside(..)
+                )
+            {
+                to_locate |= back;
+            }
             if to_locate != 0 {
                 match self.locate_first(sys, h, t1, to_locate, &g_new) {
                     Located::AtStart(mask) => {

@@ -181,3 +181,46 @@ fn a_state_saved_while_separated_restores_bit_exactly() {
         assert!(first.iter().any(|(_, _, e)| !e.is_empty()), "{law:?}: no switch");
     }
 }
+
+#[test]
+fn no_tension_modes_agree_with_the_sign_of_the_contact_force() {
+    // Every noTension release and re-contact in 0.1 s at 6100, 7000 and 7600 rpm: a helix is
+    // released only while its contact force would pull, and in contact only while it
+    // pushes (a release that missed its end would let the teeth interpenetrate freely).
+    let mut releases = 0;
+    for rpm in [6100.0, 7000.0, 7600.0] {
+        let p = Params {
+            speed: rpm * PI / 30.0,
+            contact_law: ContactLaw::NoTension,
+            ..Params::default()
+        };
+        let mut sim = Simulation::new(p, SolverOptions::default(), Torques::default(), 0.0)
+            .unwrap();
+        let f_st = sim.model().static_force(Torques::default());
+        for k in 1..=10_000 {
+            let t = k as f64 * 1e-5;
+            releases += sim
+                .advance_to(t)
+                .unwrap()
+                .iter()
+                .filter(|e| e.to == ContactMode::DriveReleased)
+                .count();
+            let modes = sim.modes();
+            let m = sim.model().meshes(t, &sim.state(), modes);
+            for i in 0..2 {
+                let kv = m.kelvin_voigt[i];
+                let tol = 1e-9 * f_st;
+                match modes[i] {
+                    ContactMode::Drive => assert!(kv >= -tol, "{rpm} rpm, t = {t}: {kv} N"),
+                    ContactMode::DriveReleased => {
+                        assert!(kv <= tol, "{rpm} rpm, t = {t}: released at {kv} N")
+                    }
+                    ContactMode::Back => assert!(kv <= tol, "{rpm} rpm, t = {t}: {kv} N"),
+                    ContactMode::BackReleased => assert!(kv >= -tol, "{rpm} rpm, t = {t}"),
+                    ContactMode::Separated => {}
+                }
+            }
+        }
+    }
+    assert!(releases > 100, "only {releases} releases");
+}
