@@ -7,12 +7,16 @@
 //!
 //! The helpers live in `modelDescription/build/`, beside the data they read.
 
+#[path = "modelDescription/build/fmi2.rs"]
+mod fmi2;
 #[path = "modelDescription/build/glue.rs"]
 mod glue;
 #[path = "modelDescription/build/markdown.rs"]
 mod markdown;
 #[path = "modelDescription/build/package.rs"]
 mod package;
+#[path = "modelDescription/build/schema.rs"]
+mod schema;
 #[path = "modelDescription/build/spec.rs"]
 mod spec;
 #[path = "modelDescription/build/table.rs"]

@@ -21,13 +21,22 @@ struct Family {
     set: fn(&str, &str) -> String,
 }
 
+/// A field of the value's own type (f64, bool).
+fn get_plain(field: &str, _: &str) -> String {
+    format!("s.{field}")
+}
+
+fn set_plain(field: &str, _: &str) -> String {
+    format!("s.{field} = value")
+}
+
 const FAMILIES: [Family; 4] = [
     Family {
         ty: Type::Real,
         group: "RealParameter",
         value: "f64",
-        get: |field, _| format!("s.{field}"),
-        set: |field, _| format!("s.{field} = value"),
+        get: get_plain,
+        set: set_plain,
     },
     Family {
         ty: Type::Integer,
@@ -52,8 +61,8 @@ const FAMILIES: [Family; 4] = [
         ty: Type::Boolean,
         group: "BooleanParameter",
         value: "bool",
-        get: |field, _| format!("s.{field}"),
-        set: |field, _| format!("s.{field} = value"),
+        get: get_plain,
+        set: set_plain,
     },
 ];
 

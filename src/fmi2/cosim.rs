@@ -1,7 +1,7 @@
 //! fmi2DoStep, the input derivatives and the status queries of Co-Simulation.
 
-use super::guard::with_instance;
-use crate::fmi::{self, refuse, Status, GET_VALUES, SET_VALUES, STATUS, STEPPING};
+use super::guard::{refused, status_query, with_instance};
+use crate::fmi::{self, refuse, Run, GET_VALUES, SET_VALUES, STATUS, STEPPING};
 use fmi_sys::fmi2::*;
 
 #[no_mangle]
@@ -18,16 +18,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    const F: &str = "fmi2CancelStep";
-    unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            refuse(
-                instance,
-                F,
-                "steps are synchronous (canRunAsynchronuously = false)",
-            )
-        })
-    }
+    let message = "steps are synchronous (canRunAsynchronuously = false)";
+    unsafe { refused(c, "fmi2CancelStep", STATUS, message) }
 }
 
 /// First-order derivatives of the torque inputs (docs/fmi.md, "State machine").
@@ -63,12 +55,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealOutputDerivatives";
-    unsafe {
-        with_instance(c, F, GET_VALUES, |instance| {
-            refuse(instance, F, "not provided (maxOutputDerivativeOrder = 0)")
-        })
-    }
+    let message = "not provided (maxOutputDerivativeOrder = 0)";
+    unsafe { refused(c, "fmi2GetRealOutputDerivatives", GET_VALUES, message) }
 }
 
 #[no_mangle]
@@ -77,16 +65,8 @@ pub unsafe extern "C" fn fmi2GetStatus(
     _s: fmi2StatusKind,
     _value: *mut fmi2Status,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStatus";
-    unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            refuse(
-                instance,
-                F,
-                "fmi2DoStepStatus is only for asynchronous steps, never taken",
-            )
-        })
-    }
+    let message = "fmi2DoStepStatus is only for asynchronous steps, never taken";
+    unsafe { refused(c, "fmi2GetStatus", STATUS, message) }
 }
 
 #[no_mangle]
@@ -95,22 +75,19 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
+    let kind = (
+        s,
+        fmi2StatusKind_fmi2LastSuccessfulTime,
+        "fmi2LastSuccessfulTime",
+    );
     unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            if s != fmi2StatusKind_fmi2LastSuccessfulTime {
-                return refuse(
-                    instance,
-                    F,
-                    &format!("status kind {s}: only fmi2LastSuccessfulTime"),
-                );
-            }
-            if value.is_null() {
-                return refuse(instance, F, "value is NULL");
-            }
-            *value = instance.run.last_successful_time();
-            Status::Ok
-        })
+        status_query(
+            c,
+            "fmi2GetRealStatus",
+            kind,
+            value,
+            Run::last_successful_time,
+        )
     }
 }
 
@@ -120,16 +97,8 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetIntegerStatus";
-    unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            refuse(
-                instance,
-                F,
-                &format!("status kind {s}: FMI 2.0 defines no Integer status"),
-            )
-        })
-    }
+    let message = format!("status kind {s}: FMI 2.0 defines no Integer status");
+    unsafe { refused(c, "fmi2GetIntegerStatus", STATUS, &message) }
 }
 
 #[no_mangle]
@@ -138,23 +107,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
-    unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            if s != fmi2StatusKind_fmi2Terminated {
-                return refuse(
-                    instance,
-                    F,
-                    &format!("status kind {s}: only fmi2Terminated"),
-                );
-            }
-            if value.is_null() {
-                return refuse(instance, F, "value is NULL");
-            }
-            *value = instance.run.terminated() as fmi2Boolean;
-            Status::Ok
-        })
-    }
+    let kind = (s, fmi2StatusKind_fmi2Terminated, "fmi2Terminated");
+    let read = |run: &Run| run.terminated() as fmi2Boolean;
+    unsafe { status_query(c, "fmi2GetBooleanStatus", kind, value, read) }
 }
 
 #[no_mangle]
@@ -163,14 +118,6 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStringStatus";
-    unsafe {
-        with_instance(c, F, STATUS, |instance| {
-            refuse(
-                instance,
-                F,
-                "fmi2PendingStatus is only for asynchronous steps, never taken",
-            )
-        })
-    }
+    let message = "fmi2PendingStatus is only for asynchronous steps, never taken";
+    unsafe { refused(c, "fmi2GetStringStatus", STATUS, message) }
 }

@@ -2,7 +2,7 @@
 //! a component (`with_instance` of the core, with its answer as an fmi2Status) and the
 //! logger callbacks as the core calls them.
 
-use crate::fmi::{self, Allowed, Instance, Status};
+use crate::fmi::{self, refuse, Allowed, Instance, Run, Status};
 use fmi_sys::fmi2::*;
 use std::ffi::{CStr, CString};
 
@@ -27,6 +27,47 @@ pub unsafe fn with_instance(
     body: impl FnOnce(&mut Instance) -> Status,
 ) -> fmi2Status {
     status(unsafe { fmi::with_instance(c, function, allowed, body) })
+}
+
+/// A function this FMU answers with fmi2Error and `message` whatever its arguments (in the
+/// states of `allowed`; in others it is refused for its state).
+///
+/// # Safety
+/// As `with_instance`.
+pub unsafe fn refused(
+    c: fmi2Component,
+    function: &str,
+    allowed: Allowed,
+    message: &str,
+) -> fmi2Status {
+    unsafe { with_instance(c, function, allowed, |i| refuse(i, function, message)) }
+}
+
+/// A Co-Simulation status query: `kind` must be `provided` (named `name`); `read` takes
+/// the answer from the run.
+///
+/// # Safety
+/// As `with_instance`; a non-NULL `value` is writable.
+pub unsafe fn status_query<T>(
+    c: fmi2Component,
+    function: &str,
+    (kind, provided, name): (fmi2StatusKind, fmi2StatusKind, &str),
+    value: *mut T,
+    read: impl FnOnce(&Run) -> T,
+) -> fmi2Status {
+    unsafe {
+        with_instance(c, function, fmi::STATUS, |instance| {
+            if kind != provided {
+                let message = format!("status kind {kind}: only {name}");
+                return refuse(instance, function, &message);
+            }
+            if value.is_null() {
+                return refuse(instance, function, "value is NULL");
+            }
+            *value = read(&instance.run);
+            Status::Ok
+        })
+    }
 }
 
 /// fmi2CallbackFunctions' logger and componentEnvironment.

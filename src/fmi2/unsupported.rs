@@ -1,20 +1,13 @@
 //! The functions this Co-Simulation FMU exports but does not support: those of Model
 //! Exchange and the directional derivatives. Each answers fmi2Error with a message.
 
-use super::guard::with_instance;
-use crate::fmi::{refuse, ANY_BUT_FATAL};
+use super::guard::refused;
+use crate::fmi::ANY_BUT_FATAL;
 use fmi_sys::fmi2::*;
 
 unsafe fn model_exchange_only(c: fmi2Component, function: &'static str) -> fmi2Status {
-    unsafe {
-        with_instance(c, function, ANY_BUT_FATAL, |instance| {
-            refuse(
-                instance,
-                function,
-                "Model Exchange only; this FMU is Co-Simulation",
-            )
-        })
-    }
+    let message = "Model Exchange only; this FMU is Co-Simulation";
+    unsafe { refused(c, function, ANY_BUT_FATAL, message) }
 }
 
 #[no_mangle]
@@ -27,16 +20,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetDirectionalDerivative";
-    unsafe {
-        with_instance(c, F, ANY_BUT_FATAL, |instance| {
-            refuse(
-                instance,
-                F,
-                "not provided (providesDirectionalDerivative = false)",
-            )
-        })
-    }
+    let message = "not provided (providesDirectionalDerivative = false)";
+    unsafe { refused(c, "fmi2GetDirectionalDerivative", ANY_BUT_FATAL, message) }
 }
 
 #[no_mangle]

@@ -1,0 +1,202 @@
+//! The round trip of the written modelDescription.xml through `fmi_schema::fmi2`, which
+//! the `fmi` crate reads it with: the text, parsed, must equal the description built here
+//! from variables.toml in fmi-schema's own types (everything those types hold: the
+//! model's attributes, CoSimulation, units, types, log categories, default experiment,
+//! every variable with its causality, variability, initial and start, the structure).
+//! fmi-schema 0.8 has no fields for a variable's unit, displayUnit, min and max, for an
+//! Enumeration variable's declaredType and start, nor for Enumeration Items: those are
+//! checked by `fmpy validate` (tests/fmpy/test_validate.py).
+
+use crate::spec::{self, Causality, Initial, Spec, Start, Type, Variability};
+use fmi_schema::fmi2 as schema;
+
+/// Capabilities of src/fmi2 (docs/fmi.md, "Capabilities").
+fn co_simulation(model_identifier: &str) -> schema::CoSimulation {
+    schema::CoSimulation {
+        model_identifier: model_identifier.to_owned(),
+        needs_execution_tool: Some(false),
+        can_handle_variable_communication_step_size: Some(true),
+        can_interpolate_inputs: Some(true),
+        max_output_derivative_order: Some(0),
+        can_run_asynchronuously: Some(false),
+        can_be_instantiated_only_once_per_process: Some(false),
+        can_not_use_memory_management_functions: Some(true),
+        can_get_and_set_fmu_state: Some(true),
+        can_serialize_fmu_state: Some(true),
+        provides_directional_derivative: Some(false),
+        source_files: None,
+    }
+}
+
+fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
+    let m = &spec.model;
+    let variables: Vec<schema::ScalarVariable> =
+        spec.variable.iter().map(scalar_variable).collect();
+    schema::Fmi2ModelDescription {
+        fmi_version: "2.0".to_owned(),
+        model_name: m.name.clone(),
+        guid: guid.to_owned(),
+        description: Some(m.description.clone()),
+        version: Some(m.version.clone()),
+        license: Some(m.license.clone()),
+        generation_tool: Some("double_helical_gear build.rs".to_owned()),
+        variable_naming_convention: Some("structured".to_owned()),
+        co_simulation: Some(co_simulation(&m.name)),
+        log_categories: Some(schema::LogCategories {
+            categories: spec
+                .log_category
+                .iter()
+                .map(|c| schema::Category {
+                    name: c.name.clone(),
+                    description: Some(c.description.clone()),
+                })
+                .collect(),
+        }),
+        default_experiment: Some(schema::DefaultExperiment {
+            start_time: Some(spec.default_experiment.start),
+            stop_time: Some(spec.default_experiment.stop),
+            tolerance: Some(spec.default_experiment.tolerance),
+            step_size: Some(spec.default_experiment.step),
+        }),
+        unit_definitions: Some(schema::UnitDefinitions {
+            units: spec.unit.iter().map(unit).collect(),
+        }),
+        type_definitions: Some(schema::TypeDefinitions {
+            types: spec
+                .enumeration
+                .iter()
+                .map(|e| schema::SimpleType {
+                    name: e.name.clone(),
+                    description: Some(e.description.clone()),
+                    elem: schema::SimpleTypeElement::Enumeration,
+                })
+                .collect(),
+        }),
+        model_variables: schema::ModelVariables { variables },
+        model_structure: model_structure(spec),
+        ..Default::default()
+    }
+}
+
+fn unit(u: &spec::Unit) -> schema::Fmi2Unit {
+    let e = |k: &str| u.base.get(k).copied();
+    schema::Fmi2Unit {
+        name: u.name.clone(),
+        base_unit: Some(schema::BaseUnit {
+            kg: e("kg"),
+            m: e("m"),
+            s: e("s"),
+            a: e("A"),
+            k: e("K"),
+            mol: e("mol"),
+            cd: e("cd"),
+            rad: e("rad"),
+            factor: None,
+            offset: None,
+        }),
+        display_unit: u
+            .display
+            .iter()
+            .map(|d| schema::DisplayUnit {
+                name: d.name.clone(),
+                factor: Some(d.factor),
+                offset: None,
+                inverse: None,
+            })
+            .collect(),
+    }
+}
+
+fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
+    let elem = match (v.ty, v.start) {
+        (Type::Real, start) => schema::ScalarVariableElement::Real(schema::Real {
+            start: match start {
+                Some(Start::Real(s)) => Some(s),
+                _ => None,
+            },
+            ..Default::default()
+        }),
+        (Type::Integer, start) => schema::ScalarVariableElement::Integer(schema::Integer {
+            declared_type: None,
+            start: match start {
+                Some(Start::Integer(s)) => Some(s as i32),
+                _ => None,
+            },
+        }),
+        (Type::Boolean, start) => schema::ScalarVariableElement::Boolean(schema::Boolean {
+            declared_type: None,
+            start: match start {
+                Some(Start::Boolean(s)) => Some(s),
+                _ => None,
+            },
+        }),
+        (Type::Enumeration, _) => schema::ScalarVariableElement::Enumeration,
+    };
+    schema::ScalarVariable {
+        name: v.name.clone(),
+        value_reference: v.vr,
+        description: Some(v.description.clone()),
+        causality: match v.causality {
+            Causality::Input => schema::Causality::Input,
+            Causality::Output => schema::Causality::Output,
+            Causality::Parameter => schema::Causality::Parameter,
+            Causality::CalculatedParameter => schema::Causality::CalculatedParameter,
+        },
+        variability: Some(match v.variability {
+            Variability::Continuous => schema::Variability::Continuous,
+            Variability::Discrete => schema::Variability::Discrete,
+            Variability::Fixed => schema::Variability::Fixed,
+        }),
+        initial: v.initial.map(|i| match i {
+            Initial::Exact => schema::Initial::Exact,
+            Initial::Calculated => schema::Initial::Calculated,
+        }),
+        elem,
+    }
+}
+
+fn model_structure(spec: &Spec) -> schema::ModelStructure {
+    let (outputs, initial_unknowns) = crate::fmi2::structure(spec);
+    let unknown = |(index, dependencies): (u32, Vec<u32>)| schema::Fmi2VariableDependency {
+        index,
+        dependencies,
+        dependencies_kind: Vec::new(),
+    };
+    schema::ModelStructure {
+        outputs: schema::Outputs {
+            unknowns: outputs
+                .into_iter()
+                .map(|i| unknown((i, Vec::new())))
+                .collect(),
+        },
+        derivatives: schema::Derivatives::default(),
+        initial_unknowns: schema::InitialUnknowns {
+            unknowns: initial_unknowns.into_iter().map(unknown).collect(),
+        },
+    }
+}
+
+/// The `fmi` crate reads the packaged description with fmi-schema: it must read back to
+/// variables.toml.
+pub fn check_round_trip(xml: &str, spec: &Spec, guid: &str) -> Result<(), String> {
+    let parsed: schema::Fmi2ModelDescription =
+        fmi_schema::deserialize(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    let (parsed, expected) = (
+        format!("{parsed:#?}"),
+        format!("{:#?}", describe(spec, guid)),
+    );
+    if parsed != expected {
+        let (line, (got, want)) = parsed
+            .lines()
+            .zip(expected.lines())
+            .enumerate()
+            .find(|(_, (a, b))| a != b)
+            .unwrap_or((0, ("(length)", "(length)")));
+        return Err(format!(
+            "modelDescription.xml does not read back to variables.toml (fmi-schema line {}: \
+             {got:?}, expected {want:?})",
+            line + 1
+        ));
+    }
+    Ok(())
+}
