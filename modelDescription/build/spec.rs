@@ -255,13 +255,13 @@ impl Spec {
             if settable != v.start.is_some() {
                 return bad("inputs and parameters need a start value, others must not have one");
             }
-            let start_fits = match (v.ty, v.start) {
-                (_, None) => true,
-                (Type::Real, Some(Start::Real(_))) => true,
-                (Type::Integer | Type::Enumeration, Some(Start::Integer(_))) => true,
-                (Type::Boolean, Some(Start::Boolean(_))) => true,
-                _ => false,
-            };
+            let start_fits = matches!(
+                (v.ty, v.start),
+                (_, None)
+                    | (Type::Real, Some(Start::Real(_)))
+                    | (Type::Integer | Type::Enumeration, Some(Start::Integer(_)))
+                    | (Type::Boolean, Some(Start::Boolean(_)))
+            );
             if !start_fits {
                 return bad("start value of the wrong type");
             }

@@ -5,6 +5,9 @@
 //! FMU-state envelope. No `extern "C"` and no interface types: `crate::fmi2` (and the
 //! interfaces to come) translate their arguments, check what is theirs, and call this.
 
+// `!(h > 0.0)` is meant: it rejects NaN along with the non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod access;
 mod cache;
 mod cosim;
