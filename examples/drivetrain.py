@@ -157,7 +157,7 @@ def run_up(fmu_path, motor, load, start_rpm, duration, step, parameters=None):
         "w_n": w_n,
         "r_b": r_b,
         "R_b": R_b,
-        # Whole wheels (MODEL.md section 2: solid discs of the reference radius).
+        # Whole wheels (docs/model.md section 2: solid discs of the reference radius).
         "J_p": m_p * r * r / 2,
         "J_g": m_g * R * R / 2,
     }
@@ -248,7 +248,7 @@ def main(argv=None):
     # not alias the mesh frequency into a false envelope.
     parser.add_argument("--step", type=float, default=2e-5, help="communication step (s)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help="set an FMU parameter, e.g. --set dampingInBacklash=false (repeatable)")
+                        help="set an FMU parameter, e.g. --set contactLaw=3 (noTension; repeatable)")
     args = parser.parse_args(argv)
     parameters = dict(item.split("=", 1) for item in args.set if "=" in item)
     if len(parameters) != len(args.set):

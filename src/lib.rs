@@ -11,6 +11,7 @@
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
 //!   [`fmi`].
 
+pub mod codec;
 pub mod fmi;
 pub mod fmi2;
 pub mod model;

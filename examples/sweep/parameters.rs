@@ -1,5 +1,6 @@
-//! Parameters by their FMI names (FMI.md), mapped onto `Params` through its serde form,
-//! so that any parameter of MODEL.md can be set or swept from the command line.
+//! Parameters by their FMI names (docs/fmi.md, "Variables"), mapped onto `Params` through
+//! its serde form, so that any parameter of docs/model.md section 8 can be set or swept
+//! from the command line.
 //!
 //! Units are the FMI ones (SI, angles in rad) except `speed`, which is in rpm here.
 //! `T_p` (alias `motorTorque`) sets the motor torque and the load torque that balances it,
@@ -37,7 +38,7 @@ const RENAMED: [(&str, &str); 7] = [
     ("K_mn", "k_mn"),
     ("K_ma", "k_ma"),
     ("meshPhase", "mesh_phase"),
-    ("dampingInBacklash", "damping_in_backlash"),
+    ("contactLaw", "contact_law"),
     ("torsionalOnly", "torsional_only"),
     ("initialState", "initial_state"),
 ];

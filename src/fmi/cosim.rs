@@ -176,27 +176,18 @@ impl Instance {
 
     fn log_event(&self, event: &ContactEvent) {
         let helix = if event.helix == 0 { "left" } else { "right" };
-        let what = if event.to == 0 {
+        let (from, to) = (event.from.contact(), event.to.contact());
+        let what = if to == 0 && from != 0 {
             "contact loss"
-        } else if event.from == 0 {
+        } else if from == 0 && to != 0 {
             "impact"
         } else {
             "contact change"
         };
         let message = format!(
             "t = {} s: {what} on the {helix} helix ({} -> {})",
-            event.time,
-            contact_name(event.from),
-            contact_name(event.to)
+            event.time, event.from, event.to
         );
         self.host.log(Status::Ok, Category::Events, &message);
-    }
-}
-
-fn contact_name(state: i32) -> &'static str {
-    match state {
-        1 => "drive-side contact",
-        -1 => "back-side contact",
-        _ => "separated",
     }
 }

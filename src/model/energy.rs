@@ -1,4 +1,4 @@
-//! Mechanical energy of a state (for MODEL.md section 10, check 5).
+//! Mechanical energy of a state (for docs/model.md section 10, check 5).
 //!
 //! With constant torques, constant stiffness (K_ma = 0) and no transmission error
 //! excitation the system is conservative when every damping ratio is zero, and
@@ -6,7 +6,7 @@
 //! mesh potential 1/2 k_i f(delta_i)^2 + the potentials of the constant torques and of
 //! gravity (minus their work).
 
-use super::dynamics::{GearModel, GEAR, PINION};
+use super::{GearModel, GEAR, PINION};
 use super::{Torques, N_DOF, N_STATES};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
