@@ -226,49 +226,13 @@ impl GearModel {
     #[inline(always)]
     pub fn meshes(&self, t: f64, y: &[f64; N_STATES], modes: ContactModes) -> Meshes {
         let c = &self.coeffs;
-        let h = &c.helix;
-        let (k, e, de) = if c.time_phase && (c.te || c.varying_k) {
-            // One sin_cos for both helices.
-            let sc = trig::sin_cos(c.w_h * t);
-            let (k0, e0, de0) = self.excitation(0, sc, c.w_h);
-            let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
-            ([k0, k1], [e0, e1], [de0, de1])
-        } else {
-            let phase = lanes(|j| self.phase(j, t, y).0);
-            let dphase = lanes(|j| self.phase(j, t, y).1);
-            if c.te {
-                let (s, co) = trig::sin_cos2(phase);
-                let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
-                let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
-                ([k0, k1], [e0, e1], [de0, de1])
-            } else if c.varying_k {
-                let s = trig::sin_cos2(lanes(|j| phase[j] + h[j].phi_k)).0;
-                (
-                    lanes(|j| c.k_mn + c.k_ma * s[j]),
-                    [h[0].e_m, h[1].e_m],
-                    [0.0; 2],
-                )
-            } else {
-                ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
-            }
-        };
+        let (k, e, de) = self.excitations(t, y);
         let damping = if c.varying_k {
             lanes(|j| (c.cm * k[j]).sqrt())
         } else {
             [c.c0; 2]
         };
-        let (p, g, v) = (PINION, GEAR, N_DOF);
-        let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
-        let u = lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
-        let du = lanes(|j| {
-            y[v + p[j] + ty] + c.rb * y[v + p[j] + th]
-                - y[v + g[j] + ty]
-                - c.rb_g * y[v + g[j] + th]
-        });
-        let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + tz] - y[g[j] + tz]) - e[j]);
-        let rate = lanes(|j| {
-            c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]
-        });
+        let (u, delta, rate) = self.deflections_with(y, e, de);
         let b = [
             branch(c.contact_law, modes[0], c.b_n),
             branch(c.contact_law, modes[1], c.b_n),
@@ -287,6 +251,79 @@ impl GearModel {
             kelvin_voigt,
             force,
         }
+    }
+
+    /// Stiffness k_i, transmission error e_i and its rate, both helices.
+    #[inline(always)]
+    fn excitations(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let c = &self.coeffs;
+        let h = &c.helix;
+        if c.time_phase && (c.te || c.varying_k) {
+            // One sin_cos for both helices.
+            let sc = trig::sin_cos(c.w_h * t);
+            let (k0, e0, de0) = self.excitation(0, sc, c.w_h);
+            let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
+            return ([k0, k1], [e0, e1], [de0, de1]);
+        }
+        let phase = lanes(|j| self.phase(j, t, y).0);
+        let dphase = lanes(|j| self.phase(j, t, y).1);
+        if c.te {
+            let (s, co) = trig::sin_cos2(phase);
+            let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
+            let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
+            ([k0, k1], [e0, e1], [de0, de1])
+        } else if c.varying_k {
+            let s = trig::sin_cos2(lanes(|j| phase[j] + h[j].phi_k)).0;
+            (
+                lanes(|j| c.k_mn + c.k_ma * s[j]),
+                [h[0].e_m, h[1].e_m],
+                [0.0; 2],
+            )
+        } else {
+            ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
+        }
+    }
+
+    /// The deflections delta_i and their rates alone (what the thresholds' switching
+    /// functions need): the stiffness is computed only when the transmission error
+    /// shares its trigonometry.
+    #[inline(always)]
+    fn deflections(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
+        let c = &self.coeffs;
+        let (e, de) = if c.te {
+            let (_, e, de) = self.excitations(t, y);
+            (e, de)
+        } else {
+            ([c.helix[0].e_m, c.helix[1].e_m], [0.0; 2])
+        };
+        let (_, delta, rate) = self.deflections_with(y, e, de);
+        (delta, rate)
+    }
+
+    /// Transverse displacement u_i, normal deflection delta_i and its rate, from the
+    /// transmission error e_i and its rate.
+    #[inline(always)]
+    fn deflections_with(
+        &self,
+        y: &[f64; N_STATES],
+        e: [f64; 2],
+        de: [f64; 2],
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let c = &self.coeffs;
+        let h = &c.helix;
+        let (p, g, v) = (PINION, GEAR, N_DOF);
+        let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
+        let u = lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
+        let du = lanes(|j| {
+            y[v + p[j] + ty] + c.rb * y[v + p[j] + th]
+                - y[v + g[j] + ty]
+                - c.rb_g * y[v + g[j] + th]
+        });
+        let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + tz] - y[g[j] + tz]) - e[j]);
+        let rate = lanes(|j| {
+            c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]
+        });
+        (u, delta, rate)
     }
 
     /// Mesh phase phi_i and its rate (docs/model.md section 3).
@@ -375,19 +412,25 @@ impl GearModel {
         g: &mut [f64],
     ) -> [f64; 2] {
         let c = &self.coeffs;
-        let m = self.meshes(t, y, modes);
+        let no_tension = c.contact_law == ContactLaw::NoTension;
+        let (delta, rate, kelvin_voigt) = if no_tension {
+            let m = self.meshes(t, y, modes);
+            (m.delta, m.rate, m.kelvin_voigt)
+        } else {
+            let (delta, rate) = self.deflections(t, y);
+            (delta, rate, [1.0; 2])
+        };
         for i in 0..2 {
             let base = SWITCHES_PER_HELIX * i;
-            g[base + SWITCH_DRIVE] = m.delta[i] - c.b_n;
-            g[base + SWITCH_BACK] = m.delta[i] + c.b_n;
-            g[base + SWITCH_PUSH] =
-                if c.contact_law == ContactLaw::NoTension && modes[i] != ContactMode::Separated {
-                    m.kelvin_voigt[i]
-                } else {
-                    1.0
-                };
+            g[base + SWITCH_DRIVE] = delta[i] - c.b_n;
+            g[base + SWITCH_BACK] = delta[i] + c.b_n;
+            g[base + SWITCH_PUSH] = if no_tension && modes[i] != ContactMode::Separated {
+                kelvin_voigt[i]
+            } else {
+                1.0
+            };
         }
-        m.rate
+        rate
     }
 
     /// The mode of helix `i` after its switching functions `crossed` (bit k: function k

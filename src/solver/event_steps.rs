@@ -134,29 +134,22 @@ impl<const N: usize> Integrator<N> {
         }
     }
 
-    /// The earliest function among `quiet` (same sign at both ends of the step just
-    /// tried) that dips across zero and back inside it: the Hermite cubic of its values
-    /// and rates at the ends is sampled, and a dip it shows is confirmed on the step's
-    /// continuous extension. Returns the located first crossing and its mask.
+    /// The earliest function among `near` (same sign at both ends of the step just
+    /// tried, ending near zero and moving away from it) that dips across zero and back
+    /// inside it: the Hermite cubic of its values and rates at the ends is sampled, and a
+    /// dip it shows is confirmed on the step's continuous extension. Returns the located
+    /// first crossing and its mask.
+    #[inline(never)]
     pub(super) fn find_dip<S: OdeSystem<N>>(
         &self,
         sys: &S,
         h: f64,
         t1: f64,
-        quiet: u32,
+        near: u32,
         g_end: &[f64; MAX_EVENTS],
         rates_end: &[f64; MAX_EVENTS],
     ) -> Option<(f64, u32)> {
         let n_events = S::N_EVENTS;
-        // Cheap filter on the end alone: moving away from zero, and near enough to it that
-        // it could have come from the other side within the step.
-        let near = |k: usize| {
-            let (g, r) = (g_end[k], rates_end[k]);
-            quiet & (1 << k) != 0 && g * r > 0.0 && g.abs() < r.abs() * h
-        };
-        if !(0..n_events).any(near) {
-            return None;
-        }
         let mut g0 = [0.0; MAX_EVENTS];
         let mut r0 = [0.0; MAX_EVENTS];
         sys.events_and_rates(self.t, &self.y, &mut g0[..n_events], &mut r0[..n_events]);
@@ -165,7 +158,7 @@ impl<const N: usize> Integrator<N> {
             .polynomial(sys.event_states());
         let mut g = [0.0; MAX_EVENTS];
         let mut best: Option<(f64, u32)> = None;
-        for k in (0..n_events).filter(|&k| near(k)) {
+        for k in (0..n_events).filter(|&k| near & (1 << k) != 0) {
             // Heading towards zero at the start.
             if !(g0[k] * r0[k] < 0.0 && g0[k] * g_end[k] > 0.0) {
                 continue;

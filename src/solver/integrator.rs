@@ -397,9 +397,18 @@ impl<const N: usize> Integrator<N> {
 
             // A function that went across zero and back within the step: its first
             // crossing is located and the step aimed at it.
-            if n_events > 0 && !matches!(kind, StepKind::ToEvent { .. }) {
-                let quiet = low_bits(n_events) & !crossed & !self.fired_here;
-                if let Some((t, mask)) = self.find_dip(sys, h, t1, quiet, &g_new, &rates_new) {
+            // First a cheap filter on the end alone: moving away from zero, and near
+            // enough to it that it could have come from the other side within the step.
+            let mut near = 0u32;
+            for k in 0..n_events {
+                let (g, r) = (g_new[k], rates_new[k]);
+                if g * r > 0.0 && g.abs() < r.abs() * h {
+                    near |= 1 << k;
+                }
+            }
+            near &= !crossed & !self.fired_here;
+            if near != 0 && !matches!(kind, StepKind::ToEvent { .. }) {
+                if let Some((t, mask)) = self.find_dip(sys, h, t1, near, &g_new, &rates_new) {
                     aim = Some(Aim::Event {
                         t,
                         mask,
