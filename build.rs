@@ -4,6 +4,9 @@
 //!
 //! - `DHG_NESTED_BUILD=1` (set for the nested build): only the table is generated.
 //! - `DHG_SKIP_FMU=1`: the table and the XML, but no nested build and no zip.
+//! - `DHG_PLATFORMS=linux64,win64`: the archive carries these platforms, cross-built
+//!   (glibc 2.17 baseline, mingw-w64); unset, it carries the native build alone
+//!   (docs/platforms.md).
 //!
 //! The helpers live in `modelDescription/build/`, beside the data they read.
 
@@ -11,6 +14,8 @@
 mod markdown;
 #[path = "modelDescription/build/package.rs"]
 mod package;
+#[path = "modelDescription/build/platforms.rs"]
+mod platforms;
 #[path = "modelDescription/build/spec.rs"]
 mod spec;
 #[path = "modelDescription/build/table.rs"]
@@ -38,7 +43,12 @@ fn run() -> Result<(), String> {
     ] {
         println!("cargo:rerun-if-changed={path}");
     }
-    for var in ["DHG_NESTED_BUILD", "DHG_SKIP_FMU", "CARGO_TARGET_DIR"] {
+    for var in [
+        "DHG_NESTED_BUILD",
+        "DHG_SKIP_FMU",
+        "DHG_PLATFORMS",
+        "CARGO_TARGET_DIR",
+    ] {
         println!("cargo:rerun-if-env-changed={var}");
     }
     let manifest_dir = PathBuf::from(env("CARGO_MANIFEST_DIR")?);
@@ -61,14 +71,68 @@ fn run() -> Result<(), String> {
     {
         return Ok(());
     }
-    let library = package::build_cdylib(&manifest_dir, &target)?;
+    let binaries = build_platforms(&manifest_dir, &target, &spec.model.name)?;
     package::zip_fmu(
         &fmu_path,
-        &spec.model.name,
         &model_description,
-        &library,
+        &binaries,
         &manifest_dir.join("modelDescription/documentation/index.html"),
     )
+}
+
+/// Builds and strips the binary of each platform the archive carries; returns their
+/// (path in the archive, stripped file) pairs. Tells the tests what was packaged
+/// (`DHG_PACKAGED_PLATFORMS`, and `DHG_PACKAGED_BY` = `native` or `DHG_PLATFORMS`).
+fn build_platforms(
+    manifest_dir: &std::path::Path,
+    target: &std::path::Path,
+    model_identifier: &str,
+) -> Result<Vec<(String, PathBuf)>, String> {
+    let requested = platforms::requested(std::env::var("DHG_PLATFORMS").ok().as_deref())?;
+    let packaged_dir = target.join("fmu-stripped");
+    let mut binaries = Vec::new();
+    let mut add = |platform: &platforms::Platform, library: &std::path::Path| {
+        let dir = packaged_dir.join(platform.name);
+        let copy = platforms::stripped_copy(platform, library, &dir, model_identifier)?;
+        let name = format!(
+            "binaries/{}/{model_identifier}.{}",
+            platform.fmi2_folder, platform.extension
+        );
+        binaries.push((platform.name, name, copy));
+        Ok::<(), String>(())
+    };
+    let by = match &requested {
+        None => {
+            let triple = env("TARGET")?;
+            let platform = platforms::by_triple(&triple).ok_or_else(|| {
+                format!(
+                    "an FMU carries no binary for the target {triple} (known: {:?}; macOS \
+                     needs Apple's SDK, see README); build with DHG_SKIP_FMU=1 to skip the FMU",
+                    platforms::PLATFORMS.map(|p| p.triple)
+                )
+            })?;
+            let library = package::build_cdylib(manifest_dir, target, platform, false)?;
+            add(platform, &library)?;
+            "native"
+        }
+        Some(list) => {
+            for platform in list {
+                platforms::check_tools(platform, target)?;
+            }
+            for platform in list {
+                let library = package::build_cdylib(manifest_dir, target, platform, true)?;
+                add(platform, &library)?;
+            }
+            "DHG_PLATFORMS"
+        }
+    };
+    let names: Vec<&str> = binaries.iter().map(|(name, _, _)| *name).collect();
+    println!("cargo:rustc-env=DHG_PACKAGED_PLATFORMS={}", names.join(","));
+    println!("cargo:rustc-env=DHG_PACKAGED_BY={by}");
+    Ok(binaries
+        .into_iter()
+        .map(|(_, name, copy)| (name, copy))
+        .collect())
 }
 
 fn env(name: &str) -> Result<String, String> {

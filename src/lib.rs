@@ -8,8 +8,10 @@
 //! - [`simulation`]: a model plus its integrator and inputs, advanced to requested times.
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
 //!   [`simulation`].
+//! - [`resource_uri`]: the resource-location URI as a Unix or Windows path.
 
 pub mod fmi2;
 pub mod model;
+pub mod resource_uri;
 pub mod simulation;
 pub mod solver;

@@ -1,8 +1,11 @@
-//! The nested `cargo build --lib` of the cdylib and the zip of DoubleHelicalGear.fmu.
+//! The nested `cargo build --lib` of the cdylib (native or cross) and the zip of
+//! DoubleHelicalGear.fmu.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use crate::platforms::{self, Platform};
 
 /// The outer build's target directory: CARGO_TARGET_DIR (relative to the package, as the
 /// build script runs there) or `<package>/target`.
@@ -13,15 +16,31 @@ pub fn target_dir(manifest_dir: &Path) -> PathBuf {
     }
 }
 
-/// Builds the cdylib with the outer build's profile into `<target>/fmu-build`; returns
-/// the path of the shared library.
-pub fn build_cdylib(manifest_dir: &Path, target: &Path) -> Result<PathBuf, String> {
+/// Builds the cdylib of `platform` with the outer build's profile into
+/// `<target>/fmu-build`: a plain `cargo build --lib` for the host, or with `cross` the
+/// platform's cross build (docs/platforms.md). Returns the path of the library in the
+/// build tree, which keeps its symbols.
+pub fn build_cdylib(
+    manifest_dir: &Path,
+    target: &Path,
+    platform: &Platform,
+    cross: bool,
+) -> Result<PathBuf, String> {
     let profile = std::env::var("PROFILE").map_err(|_| "PROFILE not set".to_owned())?;
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let build_dir = target.join("fmu-build");
-    let mut command = Command::new(cargo);
+    let build_dir = platforms::build_dir(target, platform, cross);
+    let mut command = if cross {
+        platforms::cross_command(platform, target)?
+    } else {
+        let mut command = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+        command.arg("build");
+        command
+    };
+    let what = format!(
+        "the {} build of {}",
+        if cross { "cross" } else { "native" },
+        platform.name
+    );
     command
-        .arg("build")
         .arg("--lib")
         .arg("--manifest-path")
         .arg(manifest_dir.join("Cargo.toml"))
@@ -35,32 +54,41 @@ pub fn build_cdylib(manifest_dir: &Path, target: &Path) -> Result<PathBuf, Strin
     }
     let output = command
         .output()
-        .map_err(|e| format!("cannot run nested cargo: {e}"))?;
+        .map_err(|e| format!("cannot run nested cargo for {what}: {e}"))?;
     if !output.status.success() {
         return Err(format!(
-            "nested `cargo build --lib` failed:\n{}",
+            "nested `cargo build --lib` ({what}) failed:\n{}",
             String::from_utf8_lossy(&output.stderr)
         ));
     }
-    let library = build_dir.join(&profile).join("libdouble_helical_gear.so");
+    let library = platforms::built_library(target, platform, cross, &profile);
     if !library.is_file() {
-        return Err(format!("nested build produced no {}", library.display()));
+        return Err(format!("{what} produced no {}", library.display()));
     }
     Ok(library)
 }
 
-/// Writes the .fmu (deflate, forward slashes) and returns its absolute path.
+/// Writes the .fmu (deflate, forward slashes): the description, each (path in the
+/// archive, file) binary and the documentation.
 pub fn zip_fmu(
     fmu_path: &Path,
-    model_identifier: &str,
     model_description: &str,
-    library: &Path,
+    binaries: &[(String, PathBuf)],
     documentation: &Path,
 ) -> Result<(), String> {
     let fail =
         |what: &str, e: &dyn std::fmt::Display| format!("{}: {what}: {e}", fmu_path.display());
-    let binary = std::fs::read(library).map_err(|e| fail("reading the library", &e))?;
+    let mut entries: Vec<(String, Vec<u8>)> = vec![(
+        "modelDescription.xml".to_owned(),
+        model_description.as_bytes().to_vec(),
+    )];
+    for (name, file) in binaries {
+        let bytes =
+            std::fs::read(file).map_err(|e| fail(&format!("reading {}", file.display()), &e))?;
+        entries.push((name.clone(), bytes));
+    }
     let doc = std::fs::read(documentation).map_err(|e| fail("reading the documentation", &e))?;
+    entries.push(("documentation/index.html".to_owned(), doc));
     std::fs::create_dir_all(fmu_path.parent().unwrap()).map_err(|e| fail("creating dir", &e))?;
     // Written beside and renamed, so a reader never sees a half-written archive.
     let partial = fmu_path.with_extension("fmu.partial");
@@ -68,18 +96,10 @@ pub fn zip_fmu(
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
-    let entries: [(String, &[u8]); 3] = [
-        (
-            "modelDescription.xml".to_owned(),
-            model_description.as_bytes(),
-        ),
-        (format!("binaries/linux64/{model_identifier}.so"), &binary),
-        ("documentation/index.html".to_owned(), &doc),
-    ];
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options)
             .map_err(|e| fail(&name, &e))?;
-        zip.write_all(bytes).map_err(|e| fail(&name, &e))?;
+        zip.write_all(&bytes).map_err(|e| fail(&name, &e))?;
     }
     zip.finish().map_err(|e| fail("finishing", &e))?;
     std::fs::rename(&partial, fmu_path).map_err(|e| fail("renaming", &e))?;

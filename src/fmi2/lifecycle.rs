@@ -17,43 +17,18 @@ pub unsafe extern "C" fn fmi2GetVersion() -> *const std::os::raw::c_char {
     c"2.0".as_ptr()
 }
 
-/// The directory of a `file:` URI (`file:///dir`, `file:/dir`, `file://localhost/dir`,
-/// percent-encoded bytes decoded), or why it is none.
+/// The directory of a `file:` URI in the running platform's path syntax (Unix:
+/// `file:///dir`; Windows: `file:///C:/dir` or `file://server/share`), percent-encoded
+/// bytes decoded, or why it is none (`crate::resource_uri`, docs/platforms.md).
 pub fn parse_file_uri(uri: &str) -> Result<PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file:")
-        .ok_or_else(|| format!("resource location {uri:?} is not a file: URI"))?;
-    let path = if let Some(authority_path) = rest.strip_prefix("//") {
-        let slash = authority_path.find('/').unwrap_or(authority_path.len());
-        let (host, path) = authority_path.split_at(slash);
-        if !(host.is_empty() || host == "localhost") {
-            return Err(format!("resource location {uri:?} names a remote host"));
-        }
-        path
-    } else {
-        rest
-    };
-    let bytes = path.as_bytes();
-    let mut decoded = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = path
-                .get(i + 1..i + 3)
-                .and_then(|h| u8::from_str_radix(h, 16).ok());
-            let byte = hex.ok_or_else(|| format!("resource location {uri:?}: bad %-escape"))?;
-            decoded.push(byte);
-            i += 3;
-        } else {
-            decoded.push(bytes[i]);
-            i += 1;
-        }
-    }
-    if decoded.is_empty() || decoded[0] != b'/' {
-        return Err(format!("resource location {uri:?} is not an absolute path"));
-    }
-    use std::os::unix::ffi::OsStringExt;
-    Ok(PathBuf::from(std::ffi::OsString::from_vec(decoded)))
+    let bytes =
+        crate::resource_uri::file_uri_to_path_bytes(uri, crate::resource_uri::PathStyle::NATIVE)?;
+    #[cfg(unix)]
+    let path = <std::ffi::OsString as std::os::unix::ffi::OsStringExt>::from_vec(bytes);
+    #[cfg(not(unix))]
+    let path =
+        String::from_utf8(bytes).map_err(|_| format!("resource location {uri:?} is not UTF-8"))?;
+    Ok(PathBuf::from(path))
 }
 
 /// Logs through the host's callbacks before an instance exists.
