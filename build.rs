@@ -119,6 +119,13 @@ fn build_platforms(
             for platform in list {
                 platforms::check_tools(platform, target)?;
             }
+            let host = env("TARGET")?;
+            if !list.iter().any(|p| p.triple == host) {
+                println!(
+                    "cargo:warning=DHG_PLATFORMS has no binary for {host}: this machine \
+                     cannot load the archive, so the tests that run the FMU fail"
+                );
+            }
             for platform in list {
                 let library = package::build_cdylib(manifest_dir, target, platform, true)?;
                 add(platform, &library)?;
