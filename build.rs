@@ -71,7 +71,9 @@ fn run() -> Result<(), String> {
     {
         return Ok(());
     }
-    let binaries = build_platforms(&manifest_dir, &target, &spec.model.name)?;
+    let built = build_platforms(&manifest_dir, &target, &spec.model.name)?;
+    // The FMI 3.0 archive will be the same `built` under `|p| p.fmi3_folder`.
+    let binaries = platforms::archive_entries(&built, &spec.model.name, |p| p.fmi2_folder);
     package::zip_fmu(
         &fmu_path,
         &model_description,
@@ -80,28 +82,16 @@ fn run() -> Result<(), String> {
     )
 }
 
-/// Builds and strips the binary of each platform the archive carries; returns their
-/// (path in the archive, stripped file) pairs. Tells the tests what was packaged
+/// Builds the binary of each platform the archive carries and strips a copy of it;
+/// returns the platforms with their stripped copies. Tells the tests what was packaged
 /// (`DHG_PACKAGED_PLATFORMS`, and `DHG_PACKAGED_BY` = `native` or `DHG_PLATFORMS`).
 fn build_platforms(
     manifest_dir: &std::path::Path,
     target: &std::path::Path,
     model_identifier: &str,
-) -> Result<Vec<(String, PathBuf)>, String> {
+) -> Result<Vec<(&'static platforms::Platform, PathBuf)>, String> {
     let requested = platforms::requested(std::env::var("DHG_PLATFORMS").ok().as_deref())?;
-    let packaged_dir = target.join("fmu-stripped");
-    let mut binaries = Vec::new();
-    let mut add = |platform: &platforms::Platform, library: &std::path::Path| {
-        let dir = packaged_dir.join(platform.name);
-        let copy = platforms::stripped_copy(platform, library, &dir, model_identifier)?;
-        let name = format!(
-            "binaries/{}/{model_identifier}.{}",
-            platform.fmi2_folder, platform.extension
-        );
-        binaries.push((platform.name, name, copy));
-        Ok::<(), String>(())
-    };
-    let by = match &requested {
+    let (list, cross) = match requested {
         None => {
             let triple = env("TARGET")?;
             let platform = platforms::by_triple(&triple).ok_or_else(|| {
@@ -111,12 +101,10 @@ fn build_platforms(
                     platforms::PLATFORMS.map(|p| p.triple)
                 )
             })?;
-            let library = package::build_cdylib(manifest_dir, target, platform, false)?;
-            add(platform, &library)?;
-            "native"
+            (vec![platform], false)
         }
         Some(list) => {
-            for platform in list {
+            for platform in &list {
                 platforms::check_tools(platform, target)?;
             }
             let host = env("TARGET")?;
@@ -126,20 +114,23 @@ fn build_platforms(
                      cannot load the archive, so the tests that run the FMU fail"
                 );
             }
-            for platform in list {
-                let library = package::build_cdylib(manifest_dir, target, platform, true)?;
-                add(platform, &library)?;
-            }
-            "DHG_PLATFORMS"
+            (list, true)
         }
     };
-    let names: Vec<&str> = binaries.iter().map(|(name, _, _)| *name).collect();
+    let mut built = Vec::new();
+    for platform in list {
+        let library = package::build_cdylib(manifest_dir, target, platform, cross)?;
+        let dir = target.join("fmu-stripped").join(platform.name);
+        built.push((
+            platform,
+            platforms::stripped_copy(platform, &library, &dir, model_identifier)?,
+        ));
+    }
+    let names: Vec<&str> = built.iter().map(|(p, _)| p.name).collect();
     println!("cargo:rustc-env=DHG_PACKAGED_PLATFORMS={}", names.join(","));
+    let by = if cross { "DHG_PLATFORMS" } else { "native" };
     println!("cargo:rustc-env=DHG_PACKAGED_BY={by}");
-    Ok(binaries
-        .into_iter()
-        .map(|(_, name, copy)| (name, copy))
-        .collect())
+    Ok(built)
 }
 
 fn env(name: &str) -> Result<String, String> {

@@ -23,7 +23,7 @@ pub struct Platform {
     /// The name in `DHG_PLATFORMS`, the same as the FMI 2.0 folder.
     pub name: &'static str,
     pub fmi2_folder: &'static str,
-    /// FMI 3.0 folder name, for the FMI 3.0 archive (FMI.md "Platforms" in docs/platforms.md).
+    /// The FMI 3.0 folder name, for the FMI 3.0 archive (docs/platforms.md).
     #[allow(dead_code)]
     pub fmi3_folder: &'static str,
     pub triple: &'static str,
@@ -65,6 +65,27 @@ pub const GLIBC_BASELINE: &str = "2.17";
 /// The pinned toolchain versions that `scripts/platform-tools.sh` installs.
 const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
 const INSTALL_HINT: &str = "run `scripts/platform-tools.sh` (installs every cross tool)";
+
+/// The (path in the archive, file) of each built platform's library,
+/// `binaries/<folder>/<modelIdentifier>.<extension>`, with the folder that `folder`
+/// picks from the table: `|p| p.fmi2_folder` or `|p| p.fmi3_folder`.
+pub fn archive_entries(
+    built: &[(&Platform, PathBuf)],
+    model_identifier: &str,
+    folder: fn(&Platform) -> &'static str,
+) -> Vec<(String, PathBuf)> {
+    built
+        .iter()
+        .map(|(platform, file)| {
+            let name = format!(
+                "binaries/{}/{model_identifier}.{}",
+                folder(platform),
+                platform.extension
+            );
+            (name, file.clone())
+        })
+        .collect()
+}
 
 /// The platform of the Rust target `triple`, if an archive can carry it.
 pub fn by_triple(triple: &str) -> Option<&'static Platform> {

@@ -194,3 +194,28 @@ fn dhg_platforms_is_parsed_strictly() {
         ]
     );
 }
+
+#[test]
+fn fmi3_archive_names_come_from_the_same_table() {
+    let built: Vec<(&Platform, PathBuf)> = platforms::PLATFORMS
+        .iter()
+        .map(|p| (p, PathBuf::from(p.built_file)))
+        .collect();
+    let names = |folder: fn(&Platform) -> &'static str| -> Vec<String> {
+        platforms::archive_entries(&built, "M", folder)
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect()
+    };
+    assert_eq!(
+        names(|p| p.fmi2_folder),
+        ["binaries/linux64/M.so", "binaries/win64/M.dll"]
+    );
+    assert_eq!(
+        names(|p| p.fmi3_folder),
+        [
+            "binaries/x86_64-linux/M.so",
+            "binaries/x86_64-windows/M.dll"
+        ]
+    );
+}
