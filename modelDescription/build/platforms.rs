@@ -63,7 +63,7 @@ pub const PLATFORMS: [Platform; 2] = [
 pub const GLIBC_BASELINE: &str = "2.17";
 
 /// The pinned toolchain versions that `scripts/platform-tools.sh` installs.
-const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
+pub const CARGO_ZIGBUILD_VERSION: &str = "0.25.0";
 const INSTALL_HINT: &str = "run `scripts/platform-tools.sh` (installs every cross tool)";
 
 /// The (path in the archive, file) of each built platform's library,

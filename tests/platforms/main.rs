@@ -219,3 +219,14 @@ fn fmi3_archive_names_come_from_the_same_table() {
         ]
     );
 }
+
+#[test]
+fn install_script_pins_the_cargo_zigbuild_that_the_build_names() {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/platform-tools.sh");
+    let text = std::fs::read_to_string(&script).expect("read scripts/platform-tools.sh");
+    let pin = format!(
+        "CARGO_ZIGBUILD_VERSION={}",
+        platforms::CARGO_ZIGBUILD_VERSION
+    );
+    assert!(text.contains(&pin), "{} lacks {pin}", script.display());
+}
