@@ -4,6 +4,9 @@
 //!
 //! - `DHG_NESTED_BUILD=1` (set for the nested build): only the generated sources.
 //! - `DHG_SKIP_FMU=1`: the table and the XML, but no nested build and no zip.
+//! - `DHG_PLATFORMS=linux64,win64`: the archive carries these platforms, cross-built
+//!   (glibc 2.17 baseline, mingw-w64); unset, it carries the native build alone
+//!   (docs/platforms.md).
 //!
 //! The helpers live in `modelDescription/build/`, beside the data they read.
 
@@ -17,6 +20,8 @@ mod markdown;
 mod package;
 #[path = "modelDescription/build/schema.rs"]
 mod schema;
+#[path = "modelDescription/build/platforms.rs"]
+mod platforms;
 #[path = "modelDescription/build/spec.rs"]
 mod spec;
 #[path = "modelDescription/build/table.rs"]
@@ -44,7 +49,12 @@ fn run() -> Result<(), String> {
     ] {
         println!("cargo:rerun-if-changed={path}");
     }
-    for var in ["DHG_NESTED_BUILD", "DHG_SKIP_FMU", "CARGO_TARGET_DIR"] {
+    for var in [
+        "DHG_NESTED_BUILD",
+        "DHG_SKIP_FMU",
+        "DHG_PLATFORMS",
+        "CARGO_TARGET_DIR",
+    ] {
         println!("cargo:rerun-if-env-changed={var}");
     }
     let manifest_dir = PathBuf::from(env("CARGO_MANIFEST_DIR")?);
@@ -68,14 +78,66 @@ fn run() -> Result<(), String> {
     {
         return Ok(());
     }
-    let library = package::build_cdylib(&manifest_dir, &target)?;
+    let built = build_platforms(&manifest_dir, &target, &spec.model.name)?;
+    // The FMI 3.0 archive will be the same `built` under `|p| p.fmi3_folder`.
+    let binaries = platforms::archive_entries(&built, &spec.model.name, |p| p.fmi2_folder);
     package::zip_fmu(
         &fmu_path,
-        &spec.model.name,
         &model_description,
-        &library,
+        &binaries,
         &manifest_dir.join("modelDescription/documentation/index.html"),
     )
+}
+
+/// Builds the binary of each platform the archive carries and strips a copy of it;
+/// returns the platforms with their stripped copies. Tells the tests what was packaged
+/// (`DHG_PACKAGED_PLATFORMS`, and `DHG_PACKAGED_BY` = `native` or `DHG_PLATFORMS`).
+fn build_platforms(
+    manifest_dir: &std::path::Path,
+    target: &std::path::Path,
+    model_identifier: &str,
+) -> Result<Vec<(&'static platforms::Platform, PathBuf)>, String> {
+    let requested = platforms::requested(std::env::var("DHG_PLATFORMS").ok().as_deref())?;
+    let (list, cross) = match requested {
+        None => {
+            let triple = env("TARGET")?;
+            let platform = platforms::by_triple(&triple).ok_or_else(|| {
+                format!(
+                    "an FMU carries no binary for the target {triple} (known: {:?}; macOS \
+                     needs Apple's SDK, see README); build with DHG_SKIP_FMU=1 to skip the FMU",
+                    platforms::PLATFORMS.map(|p| p.triple)
+                )
+            })?;
+            (vec![platform], false)
+        }
+        Some(list) => {
+            for platform in &list {
+                platforms::check_tools(platform, target)?;
+            }
+            let host = env("TARGET")?;
+            if !list.iter().any(|p| p.triple == host) {
+                println!(
+                    "cargo:warning=DHG_PLATFORMS has no binary for {host}: this machine \
+                     cannot load the archive, so the tests that run the FMU fail"
+                );
+            }
+            (list, true)
+        }
+    };
+    let mut built = Vec::new();
+    for platform in list {
+        let library = package::build_cdylib(manifest_dir, target, platform, cross)?;
+        let dir = target.join("fmu-stripped").join(platform.name);
+        built.push((
+            platform,
+            platforms::stripped_copy(platform, &library, &dir, model_identifier)?,
+        ));
+    }
+    let names: Vec<&str> = built.iter().map(|(p, _)| p.name).collect();
+    println!("cargo:rustc-env=DHG_PACKAGED_PLATFORMS={}", names.join(","));
+    let by = if cross { "DHG_PLATFORMS" } else { "native" };
+    println!("cargo:rustc-env=DHG_PACKAGED_BY={by}");
+    Ok(built)
 }
 
 fn env(name: &str) -> Result<String, String> {

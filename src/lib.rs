@@ -10,10 +10,12 @@
 //!   machine, values, FMU states, logging); calls [`simulation`].
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
 //!   [`fmi`].
+//! - [`resource_uri`]: the resource-location URI as a Unix or Windows path.
 
 pub mod codec;
 pub mod fmi;
 pub mod fmi2;
 pub mod model;
+pub mod resource_uri;
 pub mod simulation;
 pub mod solver;
