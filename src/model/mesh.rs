@@ -1,9 +1,14 @@
 //! The mesh of one helix (docs/model.md section 3): the one law of stiffness, excitation,
-//! deflection, force and switching functions that the right-hand side, the outputs and
-//! the events all use, with the contact mode as the model's discrete state.
+//! deflection and force that the right-hand side, the outputs and the switching functions
+//! (`modes.rs`) all use.
 
+use super::modes::branch;
+pub use super::modes::{
+    ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
+    SWITCH_PUSH,
+};
 use super::trig::{self, lanes};
-use super::{ContactLaw, GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
+use super::{GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
 
 /// Hand sign s_i of helix i (0 = left: +1, 1 = right: -1).
 pub const HAND: [f64; 2] = [1.0, -1.0];
@@ -36,139 +41,6 @@ pub fn contact_state(delta: f64, b: f64) -> i32 {
         0
     }
 }
-
-/// The contact mode of one helix: the discrete state of the hybrid model
-/// (docs/model.md section 3, "Contact modes"). It selects the branch of the dead zone,
-/// of the damping and of the clipping, and stays fixed within an integration step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum ContactMode {
-    /// Drive-side contact: f = delta - b_n.
-    #[default]
-    Drive,
-    /// Teeth separated: no spring force (`paper` keeps its damping force).
-    Separated,
-    /// Back-side contact: f = delta + b_n.
-    Back,
-    /// `noTension` only: delta > b_n but the Kelvin-Voigt force would pull, so none acts.
-    DriveReleased,
-    /// `noTension` only: delta < -b_n but the Kelvin-Voigt force would pull.
-    BackReleased,
-}
-
-/// The modes of both helices, [left, right].
-pub type ContactModes = [ContactMode; 2];
-
-impl ContactMode {
-    pub const ALL: [ContactMode; 5] = [
-        ContactMode::Drive,
-        ContactMode::Separated,
-        ContactMode::Back,
-        ContactMode::DriveReleased,
-        ContactMode::BackReleased,
-    ];
-
-    /// The reported contact state (`mesh.*.contact`): 1 drive side, 0 no force from a
-    /// contact (separated, or released by `noTension`), -1 back side.
-    pub fn contact(self) -> i32 {
-        match self {
-            ContactMode::Drive => 1,
-            ContactMode::Back => -1,
-            _ => 0,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ContactMode::Drive => "drive-side contact",
-            ContactMode::Separated => "separated",
-            ContactMode::Back => "back-side contact",
-            ContactMode::DriveReleased => "released on the drive side (no tension)",
-            ContactMode::BackReleased => "released on the back side (no tension)",
-        }
-    }
-
-    /// A stable one-byte code, for saved states.
-    pub fn code(self) -> u8 {
-        match self {
-            ContactMode::Drive => 1,
-            ContactMode::Separated => 0,
-            ContactMode::Back => 2,
-            ContactMode::DriveReleased => 3,
-            ContactMode::BackReleased => 4,
-        }
-    }
-
-    pub fn from_code(code: u8) -> Option<ContactMode> {
-        ContactMode::ALL.into_iter().find(|m| m.code() == code)
-    }
-
-    /// Whether a law can be in this mode at all.
-    pub fn allowed(self, law: ContactLaw) -> bool {
-        law == ContactLaw::NoTension
-            || !matches!(self, ContactMode::DriveReleased | ContactMode::BackReleased)
-    }
-
-    /// The side of the dead zone: 1 at or beyond +b_n, -1 at or beyond -b_n, 0 inside.
-    fn side(self) -> i32 {
-        match self {
-            ContactMode::Drive | ContactMode::DriveReleased => 1,
-            ContactMode::Back | ContactMode::BackReleased => -1,
-            ContactMode::Separated => 0,
-        }
-    }
-}
-
-impl std::fmt::Display for ContactMode {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// The branch a mode selects: f = spring (delta - offset) and F = active F_kv, with
-/// F_kv = k f + c delta_dot. Multiplying by exact 0 and 1 keeps the force of a mode
-/// bit-identical to the branch written out.
-#[derive(Clone, Copy, Debug)]
-struct Branch {
-    offset: f64,
-    spring: f64,
-    active: f64,
-}
-
-fn branch(law: ContactLaw, mode: ContactMode, b_n: f64) -> Branch {
-    let contact = |offset| Branch {
-        offset,
-        spring: 1.0,
-        active: 1.0,
-    };
-    match mode {
-        ContactMode::Drive => contact(b_n),
-        ContactMode::Back => contact(-b_n),
-        ContactMode::Separated => Branch {
-            offset: 0.0,
-            spring: 0.0,
-            active: if law == ContactLaw::Paper { 1.0 } else { 0.0 },
-        },
-        ContactMode::DriveReleased => Branch {
-            active: 0.0,
-            ..contact(b_n)
-        },
-        ContactMode::BackReleased => Branch {
-            active: 0.0,
-            ..contact(-b_n)
-        },
-    }
-}
-
-/// Switching functions per helix: index `SWITCHES_PER_HELIX * i + k` with k one of these.
-pub const SWITCHES_PER_HELIX: usize = 3;
-/// delta_i - b_n: crosses at drive-side impact and separation.
-pub const SWITCH_DRIVE: usize = 0;
-/// delta_i + b_n: crosses at back-side impact and separation.
-pub const SWITCH_BACK: usize = 1;
-/// F_kv,i in contact (`noTension` only; 1 otherwise): crosses where the tooth would pull.
-pub const SWITCH_PUSH: usize = 2;
-/// Number of switching functions of the model.
-pub const N_SWITCHES: usize = 2 * SWITCHES_PER_HELIX;
 
 /// The mesh of both helices at one instant, lane j = helix j.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -288,7 +160,7 @@ impl GearModel {
     /// functions need): the stiffness is computed only when the transmission error
     /// shares its trigonometry.
     #[inline(always)]
-    fn deflections(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
+    pub(super) fn deflections(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         let (e, de) = if c.te {
             let (_, e, de) = self.excitations(t, y);
@@ -354,169 +226,16 @@ impl GearModel {
         }
     }
 
+    /// The normal forces of both helices in `modes`: what the right-hand side applies and
+    /// the outputs report.
+    #[inline(always)]
+    pub fn mesh_forces(&self, modes: ContactModes, t: f64, y: &[f64; N_STATES]) -> [f64; 2] {
+        self.meshes(t, y, modes).force
+    }
+
     /// The mesh of helix `i` (0 left, 1 right) in the modes its state lies in.
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
         self.meshes(t, y, self.modes_of(t, y)).helix(i)
     }
 
-    /// The modes a state lies in, from the state alone (at a start or a restart, where
-    /// no switch history exists): the side of the dead zone, and for `noTension` the
-    /// sign of the contact's Kelvin-Voigt force. The boundary |delta| = b_n belongs to
-    /// the separated mode, where the spring force is zero either way.
-    pub fn modes_of(&self, t: f64, y: &[f64; N_STATES]) -> ContactModes {
-        let c = &self.coeffs;
-        let contact = self.meshes(t, y, [ContactMode::Drive; 2]);
-        let back = self.meshes(t, y, [ContactMode::Back; 2]);
-        let mode = |j: usize| match contact_state(contact.delta[j], c.b_n) {
-            1 if c.contact_law == ContactLaw::NoTension && contact.kelvin_voigt[j] < 0.0 => {
-                ContactMode::DriveReleased
-            }
-            1 => ContactMode::Drive,
-            -1 if c.contact_law == ContactLaw::NoTension && back.kelvin_voigt[j] > 0.0 => {
-                ContactMode::BackReleased
-            }
-            -1 => ContactMode::Back,
-            _ => ContactMode::Separated,
-        };
-        [mode(0), mode(1)]
-    }
-
-    /// Contact state of each helix in the modes its state lies in: 1 drive side, 0 no
-    /// contact force, -1 back side.
-    pub fn contact_states(&self, t: f64, y: &[f64; N_STATES]) -> [i32; 2] {
-        self.modes_of(t, y).map(ContactMode::contact)
-    }
-
-    /// The switching functions in `modes` (docs/model.md section 3): per helix
-    /// delta - b_n, delta + b_n, and for `noTension` in a contact mode the Kelvin-Voigt
-    /// force (1 where it switches nothing).
-    #[inline(always)]
-    pub fn switching_functions(
-        &self,
-        t: f64,
-        y: &[f64; N_STATES],
-        modes: ContactModes,
-        g: &mut [f64],
-    ) {
-        self.switching_functions_and_rates(t, y, modes, g);
-    }
-
-    /// `switching_functions`, returning the deflection rates (the rates of the two
-    /// thresholds' functions) of both helices.
-    #[inline(always)]
-    pub fn switching_functions_and_rates(
-        &self,
-        t: f64,
-        y: &[f64; N_STATES],
-        modes: ContactModes,
-        g: &mut [f64],
-    ) -> [f64; 2] {
-        let c = &self.coeffs;
-        let no_tension = c.contact_law == ContactLaw::NoTension;
-        let (delta, rate, kelvin_voigt) = if no_tension {
-            let m = self.meshes(t, y, modes);
-            (m.delta, m.rate, m.kelvin_voigt)
-        } else {
-            let (delta, rate) = self.deflections(t, y);
-            (delta, rate, [1.0; 2])
-        };
-        for i in 0..2 {
-            let base = SWITCHES_PER_HELIX * i;
-            g[base + SWITCH_DRIVE] = delta[i] - c.b_n;
-            g[base + SWITCH_BACK] = delta[i] + c.b_n;
-            g[base + SWITCH_PUSH] = if no_tension && modes[i] != ContactMode::Separated {
-                kelvin_voigt[i]
-            } else {
-                1.0
-            };
-        }
-        rate
-    }
-
-    /// The mode of helix `i` after its switching functions `crossed` (bit k: function k
-    /// of the helix, with `rising` bit k its direction) changed sign at time `t`, in state
-    /// `y`. Crossing a threshold of the dead zone moves to the side it leads to; entering
-    /// a contact under `noTension` starts released unless the contact pushes; a sign
-    /// change of the contact force toggles the release.
-    pub fn next_mode(
-        &self,
-        i: usize,
-        mode: ContactMode,
-        crossed: u32,
-        rising: u32,
-        t: f64,
-        y: &[f64; N_STATES],
-    ) -> ContactMode {
-        let law = self.coeffs.contact_law;
-        let bit = |k: usize| crossed & (1 << k) != 0;
-        let up = |k: usize| rising & (1 << k) != 0;
-        let mut side = mode.side();
-        if bit(SWITCH_DRIVE) {
-            side = if up(SWITCH_DRIVE) { 1 } else { side.min(0) };
-        }
-        if bit(SWITCH_BACK) {
-            side = if up(SWITCH_BACK) { side.max(0) } else { -1 };
-        }
-        let drive_side = |released: bool| {
-            if released {
-                ContactMode::DriveReleased
-            } else {
-                ContactMode::Drive
-            }
-        };
-        let back_side = |released: bool| {
-            if released {
-                ContactMode::BackReleased
-            } else {
-                ContactMode::Back
-            }
-        };
-        if law != ContactLaw::NoTension {
-            return match side {
-                1 => ContactMode::Drive,
-                -1 => ContactMode::Back,
-                _ => ContactMode::Separated,
-            };
-        }
-        let was_released = matches!(
-            mode,
-            ContactMode::DriveReleased | ContactMode::BackReleased
-        );
-        match side {
-            0 => ContactMode::Separated,
-            s if s == mode.side() => {
-                // Same side: only the force's sign can have changed.
-                if bit(SWITCH_PUSH) {
-                    let pushes = if s > 0 {
-                        up(SWITCH_PUSH)
-                    } else {
-                        !up(SWITCH_PUSH)
-                    };
-                    if s > 0 {
-                        drive_side(!pushes)
-                    } else {
-                        back_side(!pushes)
-                    }
-                } else if s > 0 {
-                    drive_side(was_released)
-                } else {
-                    back_side(was_released)
-                }
-            }
-            s => {
-                // A new contact: it pushes when its Kelvin-Voigt force does.
-                let entering = if s > 0 {
-                    ContactMode::Drive
-                } else {
-                    ContactMode::Back
-                };
-                let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
-                if s > 0 {
-                    drive_side(!(kv > 0.0))
-                } else {
-                    back_side(!(kv < 0.0))
-                }
-            }
-        }
-    }
 }

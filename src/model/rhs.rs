@@ -34,7 +34,7 @@ impl GearModel {
         dy: &mut [f64; N_STATES],
     ) {
         let c = &self.coeffs;
-        let f = self.meshes(t, y, modes).force;
+        let f = self.mesh_forces(modes, t, y);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let tp = c.tp * torques.motor;

@@ -2,10 +2,9 @@
 //! times and at located events.
 
 use super::control::Controller;
-use super::dense::{DensePolynomial, StepData};
 use super::event_steps::Located;
 use super::events::Event;
-use super::state::{SolverState, Stats};
+use super::state::Stats;
 use super::{OdeSystem, Settings, SolverError, MAX_EVENTS};
 
 /// A step that would end within this fraction of its length before the requested time
@@ -64,157 +63,6 @@ enum Aim {
 }
 
 impl<const N: usize> Integrator<N> {
-    /// An integrator at (t0, y0); the first step size is chosen at the first advance.
-    pub fn new(settings: Settings<N>, t0: f64, y0: [f64; N]) -> Result<Self, SolverError> {
-        settings.validate()?;
-        let state = SolverState {
-            t: t0,
-            y: y0,
-            dydt: None,
-            h: 0.0,
-            err_prev: 1e-4,
-            event_signs: None,
-            events_here: 0,
-            stats: Stats::default(),
-        };
-        state.check().map_err(SolverError::BadState)?;
-        let mut inv_tol = [0.0; N];
-        for (inv, s) in inv_tol.iter_mut().zip(settings.scale.iter()) {
-            *inv = 1.0 / (settings.rtol * s);
-        }
-        Ok(Integrator {
-            settings,
-            controller: Controller::default(),
-            inv_tol,
-            t: t0,
-            y: y0,
-            f: [0.0; N],
-            f_valid: false,
-            h: 0.0,
-            err_prev: state.err_prev,
-            event_signs: None,
-            fired_here: 0,
-            switches_here: 0,
-            stats: Stats::default(),
-            k: [[0.0; N]; 5],
-            y_new: [0.0; N],
-            f_new: [0.0; N],
-            last_step: None,
-            y_old: [0.0; N],
-            f_old: [0.0; N],
-        })
-    }
-
-    /// Replaces the step-size controller's gains (for tuning studies).
-    pub fn with_controller(mut self, controller: Controller) -> Self {
-        self.controller = controller;
-        self
-    }
-
-    pub fn settings(&self) -> &Settings<N> {
-        &self.settings
-    }
-    pub fn time(&self) -> f64 {
-        self.t
-    }
-    pub fn y(&self) -> &[f64; N] {
-        &self.y
-    }
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-    /// The step size the next attempt will start from (0 before the first step).
-    pub fn step_size(&self) -> f64 {
-        self.h
-    }
-
-    /// Takes `h` as the next natural step when it is a usable one (finite, > 0): what an
-    /// attempt that was undone had learned about the step size.
-    pub fn propose_step(&mut self, h: f64) {
-        if h.is_finite() && h > 0.0 {
-            self.h = h;
-        }
-    }
-
-    /// To be called when the system's right-hand side changed (new inputs): the stored
-    /// derivative is evaluated again at the next advance.
-    pub fn system_changed(&mut self) {
-        self.f_valid = false;
-    }
-
-    pub fn state(&self) -> SolverState<N> {
-        SolverState {
-            t: self.t,
-            y: self.y,
-            dydt: if self.f_valid { Some(self.f) } else { None },
-            h: self.h,
-            err_prev: self.err_prev,
-            event_signs: self.event_signs,
-            events_here: self.fired_here,
-            stats: self.stats,
-        }
-    }
-
-    /// Continues from `state` (refused, and nothing changes, if it is unusable).
-    pub fn set_state(&mut self, state: &SolverState<N>) -> Result<(), SolverError> {
-        state.check().map_err(SolverError::BadState)?;
-        self.t = state.t;
-        self.y = state.y;
-        self.h = state.h;
-        self.err_prev = state.err_prev;
-        self.event_signs = state.event_signs;
-        self.fired_here = state.events_here;
-        self.switches_here = 0;
-        self.stats = state.stats;
-        self.f_valid = state.dydt.is_some();
-        self.f = state.dydt.unwrap_or([0.0; N]);
-        self.last_step = None;
-        Ok(())
-    }
-
-    /// The state at `t` within the last accepted step, from the continuous extension;
-    /// `None` outside it or when there is no such step (after `set_state`).
-    pub fn dense(&self, t: f64) -> Option<[f64; N]> {
-        let (t0, h) = self.last_step?;
-        if !(t >= t0 && t <= self.t) {
-            return None;
-        }
-        Some(
-            self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f)
-                .eval(t),
-        )
-    }
-
-    /// The continuous extension of the last accepted step, all components (`None` when
-    /// there is no such step, after `set_state`).
-    pub fn dense_polynomial(&self) -> Option<DensePolynomial<N>> {
-        let (t0, h) = self.last_step?;
-        Some(
-            self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f)
-                .polynomial(N),
-        )
-    }
-
-    pub(super) fn step_data<'a>(
-        &'a self,
-        t0: f64,
-        h: f64,
-        y0: &'a [f64; N],
-        f0: &'a [f64; N],
-        y1: &'a [f64; N],
-        f1: &'a [f64; N],
-    ) -> StepData<'a, N> {
-        StepData {
-            t0,
-            h,
-            y0,
-            y1,
-            f0,
-            f1,
-            stages: [&self.k[1], &self.k[2], &self.k[3], &self.k[4]],
-        }
-    }
-
     /// Integrates to exactly `t_end`, calling `on_event` at each located event (with the
     /// state there) after the system's `switch`. On error the integrator stays at its
     /// last accepted step.

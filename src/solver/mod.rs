@@ -15,6 +15,7 @@ mod control;
 mod dense;
 mod event_steps;
 mod events;
+mod inspect;
 mod integrator;
 mod rk_step;
 mod state;

@@ -286,3 +286,48 @@ fn torque_ramp() {
     assert!((d2[14] - d1[14] - 20.0 / (2.0 * jp)).abs() < 1e-6 * (20.0 / jp));
     assert!((d2[20] - d1[20] - 60.0 / (2.0 * jg)).abs() < 1e-6 * (60.0 / jg));
 }
+
+#[test]
+fn forces_of_the_right_hand_side_are_the_reported_ones_bit_for_bit() {
+    // The right-hand side, the outputs and the switching functions share one helix law
+    // (docs/model.md section 3, "Implementation"): the accelerations the integrator sees
+    // come from exactly the forces the FMU reports, in every mode of every law.
+    let d = Params::default();
+    let laws = [ContactLaw::Paper, ContactLaw::KelvinVoigt, ContactLaw::NoTension];
+    for (n, law) in laws.into_iter().enumerate() {
+        for phase in [MeshPhase::Angle, MeshPhase::Time] {
+            let p = Params {
+                contact_law: law,
+                mesh_phase: phase,
+                e_a_l: 2e-6,
+                phi_e_r: 0.4,
+                ..d.clone()
+            };
+            let m = GearModel::new(p).unwrap();
+            let tq = Torques::default();
+            for seed in 1..40u64 {
+                let y = arbitrary_state(seed * 104729 + n as u64);
+                let t = seed as f64 * 7.1e-4;
+                for modes in mesh::ContactMode::ALL
+                    .into_iter()
+                    .filter(|mode| mode.allowed(law))
+                    .map(|mode| [mode, mesh::ContactMode::Drive])
+                {
+                    let forces = m.mesh_forces(modes, t, &y);
+                    let o = m.outputs_in(modes, t, &y, tq);
+                    for i in 0..2 {
+                        assert_eq!(forces[i].to_bits(), o.mesh[i].force.to_bits());
+                    }
+                    // The pinion half's rotation: its acceleration is the mesh torque of
+                    // that force (plus the motor's), so a different force would show.
+                    let mut dy = [0.0; 24];
+                    m.rhs_in(modes, t, &y, tq, &mut dy);
+                    let g = m.geometry();
+                    let expected = (-forces[0] * m.params().beta.cos() * g.rb_pinion + 0.5 * tq.motor)
+                        / g.j_pinion_half;
+                    assert!((dy[14] - expected).abs() <= 1e-9 * expected.abs().max(1.0));
+                }
+            }
+        }
+    }
+}
