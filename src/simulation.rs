@@ -5,7 +5,7 @@ use crate::model::{
     ContactModes, GearModel, GearSystem, Geometry, ModeChange, Outputs, Params, TorqueRamp,
     Torques, N_STATES,
 };
-use crate::solver::{DensePolynomial, Integrator, Settings, SolverState};
+use crate::solver::{Integrator, Settings};
 
 mod continuation;
 mod options;
@@ -23,26 +23,13 @@ pub struct Simulation {
     model: GearModel,
     integrator: Integrator<N_STATES>,
     inputs: TorqueRamp,
-    /// The contact modes at the integrator's time (the model's discrete state).
+    /// The contact modes at `time()` (the model's discrete state). A communication step
+    /// much shorter than the solver's natural step is served from one step taken past it
+    /// (`Integrator::serve_to`), which fires the switches at that step's end, and so
+    /// changes these modes, only once `time()` reaches them.
     modes: ContactModes,
     /// Fingerprint of the parameters, stored in saved states.
     params_hash: u64,
-    /// A communication step shorter than the solver's natural step is served from the
-    /// continuous extension of one natural step taken past it, so that many short calls
-    /// cost what one long call costs; the integrator is then ahead of `time()`.
-    lookahead: Option<Lookahead>,
-}
-
-/// The integrator has stepped past the simulation's time: the state at that time comes
-/// from the last step's continuous extension, in the modes of that step, and the contact
-/// changes it located beyond that time are reported when the simulation reaches them.
-#[derive(Clone, Debug)]
-struct Lookahead {
-    time: f64,
-    step: DensePolynomial<N_STATES>,
-    /// The modes within the step (those before any switch at its end).
-    modes: ContactModes,
-    pending: Vec<ContactEvent>,
 }
 
 /// The smallest step the controller may take, in units of 1 / w_n: a step this short
@@ -95,44 +82,17 @@ impl Simulation {
             inputs,
             modes,
             params_hash,
-            lookahead: None,
         })
     }
 
+    /// The time reached (while the integrator is ahead, the time served).
     pub fn time(&self) -> f64 {
-        match &self.lookahead {
-            Some(ahead) => ahead.time,
-            None => self.integrator.time(),
-        }
+        self.integrator.time()
     }
 
-    /// The contact modes now: within a step taken ahead, those of that step.
+    /// The contact modes now.
     pub fn modes(&self) -> ContactModes {
-        match &self.lookahead {
-            Some(ahead) if ahead.time < self.integrator.time() => ahead.modes,
-            _ => self.modes,
-        }
-    }
-
-    /// Brings the integrator back to `time()` (from the continuous extension) before the
-    /// inputs change: what it computed past that time assumed the old inputs.
-    fn settle_lookahead(&mut self) {
-        let modes = self.modes();
-        let Some(ahead) = self.lookahead.take() else {
-            return;
-        };
-        let previous = self.integrator.state();
-        let state = SolverState {
-            t: ahead.time,
-            y: ahead.step.eval(ahead.time, N_STATES),
-            dydt: None,
-            event_signs: None,
-            events_here: 0,
-            ..previous
-        };
-        // A state built from finite accepted data is always usable.
-        let _ = self.integrator.set_state(&state);
-        self.modes = modes;
+        self.modes
     }
 
     pub fn params(&self) -> &Params {
@@ -157,12 +117,12 @@ impl Simulation {
         if self.inputs.rate == Torques::ZERO && self.inputs.start == torques {
             return Ok(());
         }
-        self.settle_lookahead();
+        // A step taken ahead assumed the old inputs: the integrator goes back to `time()`.
+        self.integrator.system_changed();
         self.inputs = TorqueRamp {
             t0: self.time(),
             ..TorqueRamp::constant(torques)
         };
-        self.integrator.system_changed();
         Ok(())
     }
 
@@ -174,14 +134,13 @@ impl Simulation {
         if rates == Torques::ZERO && self.inputs.rate == Torques::ZERO {
             return Ok(());
         }
-        self.settle_lookahead();
+        self.integrator.system_changed();
         let t = self.time();
         self.inputs = TorqueRamp {
             t0: t,
             start: self.inputs.at(t),
             rate: rates,
         };
-        self.integrator.system_changed();
         Ok(())
     }
 
@@ -203,37 +162,16 @@ impl Simulation {
                 ),
             });
         }
-        let call = t_end - self.time();
-        let mut events = Vec::new();
-        if let Some(ahead) = &mut self.lookahead {
-            let reached = t_end.min(self.integrator.time());
-            ahead.pending.retain(|e| {
-                let due = e.time <= reached;
-                if due {
-                    events.push(*e);
-                }
-                !due
-            });
-            if t_end <= self.integrator.time() {
-                ahead.time = t_end;
-                return Ok(events);
-            }
-            // Past the step taken ahead: its end is an ordinary accepted state.
-            self.lookahead = None;
-        }
         let ramped = self.inputs.rate != Torques::ZERO;
-        let natural = self.integrator.step_size();
-        // Only calls well below the natural step are served ahead: for calls about as long
-        // as a step, stepping exactly to each end costs less than a step ahead per call.
-        let short =
-            natural > 0.0 && call < 0.5 * natural && t_end - self.integrator.time() < natural;
-        if short && !ramped && self.step_ahead(t_end, natural, &mut events) {
-            return Ok(events);
-        }
         let mut sys = GearSystem::with_modes(&self.model, self.inputs, self.modes);
-        let result = self.integrator.advance_to(&mut sys, t_end, &mut |_, _| {});
+        let result = if ramped {
+            self.integrator.advance_to(&mut sys, t_end, &mut |_, _| {})
+        } else {
+            // Short calls from a step taken ahead (docs/decisions.md, "Performance").
+            self.integrator.serve_to(&mut sys, t_end, &mut |_, _| {})
+        };
         self.modes = sys.modes;
-        events.extend(sys.changes);
+        let events = sys.changes;
         result.map_err(|e| SimError::Solver {
             last_time: self.integrator.time(),
             message: e.to_string(),
@@ -248,45 +186,6 @@ impl Simulation {
         Ok(events)
     }
 
-    /// Serves a short call to `t_end` from one natural step taken past it; false (and
-    /// nothing changed but the step size learned) when that step does not cover `t_end`.
-    fn step_ahead(&mut self, t_end: f64, natural: f64, events: &mut Vec<ContactEvent>) -> bool {
-        let before = self.integrator.clone();
-        let target = self.integrator.time() + natural;
-        let mut sys = GearSystem::with_modes(&self.model, self.inputs, self.modes);
-        let stepped = self.integrator.advance_to(&mut sys, target, &mut |_, _| {});
-        match (stepped, self.integrator.dense_polynomial()) {
-            (Ok(()), Some(step)) if step.span().0 <= t_end && t_end <= target => {
-                // The modes within the last step: the switches at its end undone.
-                let mut inside = sys.modes;
-                for change in sys.changes.iter().rev() {
-                    if change.time > step.span().0 {
-                        inside[change.helix] = change.from;
-                    }
-                }
-                let (due, pending): (Vec<_>, Vec<_>) =
-                    sys.changes.into_iter().partition(|e| e.time <= t_end);
-                events.extend(due);
-                self.modes = sys.modes;
-                self.lookahead = Some(Lookahead {
-                    time: t_end,
-                    step,
-                    modes: inside,
-                    pending,
-                });
-                true
-            }
-            // A rejected attempt split the step, or it failed: integrate exactly from
-            // where the call began, with the step size the attempt learned.
-            _ => {
-                let learned = self.integrator.step_size();
-                self.integrator = before;
-                self.integrator.propose_step(learned);
-                false
-            }
-        }
-    }
-
     /// All outputs of docs/model.md section 7 at the current time.
     pub fn outputs(&self) -> Outputs {
         self.model
@@ -295,10 +194,7 @@ impl Simulation {
 
     /// The 24 states now (coordinates then velocities, SI).
     pub fn state(&self) -> [f64; N_STATES] {
-        match &self.lookahead {
-            Some(ahead) => ahead.step.eval(ahead.time, N_STATES),
-            None => *self.integrator.y(),
-        }
+        self.integrator.state_at_time()
     }
 
     pub fn stats(&self) -> Stats {

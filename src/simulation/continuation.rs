@@ -65,7 +65,6 @@ impl Simulation {
             inputs: self.inputs,
             modes,
             params_hash,
-            lookahead: None,
         })
     }
 }

@@ -1,14 +1,16 @@
 //! A simulation's saved state: everything needed to continue bit-exactly, as versioned
 //! bytes (the FMU-state envelope adds its own magic and GUID around them).
 
-use super::{ContactEvent, Lookahead, SimError, Simulation};
+use super::{SimError, Simulation};
 use crate::codec::{Reader, Writer};
 use crate::model::{ContactMode, ContactModes, TorqueRamp, Torques, N_STATES};
-use crate::solver::{DensePolynomial, SolverState};
+use crate::solver::{SolverState, StepAhead};
 
 const MAGIC: [u8; 8] = *b"DHG-SIM\0";
 /// 3: the contact modes (of the integrator, of the step ahead, of its pending changes).
-const VERSION: u32 = 3;
+/// 4: the step ahead is the integrator's (`solver::StepAhead`: served time, step, events
+/// pending at its end); the modes are those at the simulation's time.
+const VERSION: u32 = 4;
 
 impl Simulation {
     /// Time, states, contact modes, torques and rates, step size, counters and the step
@@ -22,17 +24,13 @@ impl Simulation {
         w.f64s(&[r.t0, r.start.motor, r.start.load, r.rate.motor, r.rate.load]);
         write_modes(&mut w, self.modes);
         w.block(&self.integrator.state().to_bytes());
-        match &self.lookahead {
+        match self.integrator.step_ahead_state() {
             None => {
                 w.u8(0);
             }
             Some(ahead) => {
-                w.u8(1).f64(ahead.time).f64s(&ahead.step.to_words());
-                write_modes(&mut w, ahead.modes);
-                w.u32(ahead.pending.len() as u32);
-                for e in &ahead.pending {
-                    w.f64(e.time).u8(e.helix as u8).u8(e.from.code()).u8(e.to.code());
-                }
+                w.u8(1);
+                ahead.write(&mut w);
             }
         }
         w.bytes
@@ -53,13 +51,16 @@ impl Simulation {
                 "saved state version {version}, this FMU reads {VERSION}"
             )));
         }
-        let (inputs, modes, solver, lookahead) = self.read(&mut r).map_err(SimError::State)?;
-        self.integrator
+        let (inputs, modes, solver, ahead) = self.read(&mut r).map_err(SimError::State)?;
+        // Checked on a copy, so that a refused state changes nothing.
+        let mut integrator = self.integrator.clone();
+        integrator
             .set_state(&solver)
+            .and_then(|()| integrator.set_step_ahead(ahead))
             .map_err(|e| SimError::State(e.to_string()))?;
+        self.integrator = integrator;
         self.inputs = inputs;
         self.modes = modes;
-        self.lookahead = lookahead;
         Ok(())
     }
 
@@ -72,7 +73,7 @@ impl Simulation {
             TorqueRamp,
             ContactModes,
             SolverState<N_STATES>,
-            Option<Lookahead>,
+            Option<StepAhead<N_STATES>>,
         ),
         String,
     > {
@@ -91,47 +92,13 @@ impl Simulation {
         let law = self.model.params().contact_law;
         let modes = read_modes(r, law)?;
         let solver = SolverState::from_bytes(r.block("the solver state")?)?;
-        let lookahead = match r.u8("the step ahead")? {
+        let ahead = match r.u8("the step ahead")? {
             0 => None,
-            1 => {
-                let time = r.f64("time of the step ahead")?;
-                let words = (0..DensePolynomial::<N_STATES>::WORDS)
-                    .map(|_| r.f64("step ahead"))
-                    .collect::<Result<Vec<_>, _>>()?;
-                let step = DensePolynomial::from_words(&words)
-                    .ok_or_else(|| "saved step ahead is malformed".to_owned())?;
-                if !(step.span().0 <= time && time <= solver.t) {
-                    return Err(format!("saved time {time} lies outside its step ahead"));
-                }
-                let inside = read_modes(r, law)?;
-                let count = r.u32("the pending contact changes")?;
-                let mut pending = Vec::new();
-                for _ in 0..count {
-                    let time = r.f64("a pending contact change")?;
-                    let helix = r.u8("a pending contact change")?;
-                    let from = read_mode(r, law)?;
-                    let to = read_mode(r, law)?;
-                    if helix > 1 {
-                        return Err("saved pending contact change is malformed".into());
-                    }
-                    pending.push(ContactEvent {
-                        time,
-                        helix: helix as usize,
-                        from,
-                        to,
-                    });
-                }
-                Some(Lookahead {
-                    time,
-                    step,
-                    modes: inside,
-                    pending,
-                })
-            }
+            1 => Some(StepAhead::read(r, solver.t)?),
             _ => return Err("saved state has a malformed tail".into()),
         };
         r.finish("the saved state")?;
-        Ok((inputs, modes, solver, lookahead))
+        Ok((inputs, modes, solver, ahead))
     }
 }
 

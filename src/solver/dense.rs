@@ -1,6 +1,7 @@
 //! The 4th-order continuous extension of one Dormand-Prince step.
 
 use super::tableau::{D1, D3, D4, D5, D6, D7};
+use crate::codec::{Reader, Writer};
 
 /// The data of one step that the continuous extension needs: its start and end, the
 /// derivatives at both ends and the stages 3 to 6.
@@ -64,7 +65,7 @@ impl<const N: usize> StepData<'_, N> {
 }
 
 /// The continuous extension of one step, with the coefficients of its first components.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DensePolynomial<const N: usize> {
     t0: f64,
     h: f64,
@@ -73,7 +74,7 @@ pub struct DensePolynomial<const N: usize> {
 }
 
 impl<const N: usize> DensePolynomial<N> {
-    /// Number of f64 words of `to_words`.
+    /// Number of f64 words of `write`.
     pub const WORDS: usize = 2 + 5 * N;
 
     /// The step it covers: (start, length).
@@ -81,34 +82,33 @@ impl<const N: usize> DensePolynomial<N> {
         (self.t0, self.h)
     }
 
-    /// Its exact f64 contents (start, length, y0, coefficients), for saved states.
-    pub fn to_words(&self) -> Vec<f64> {
-        let mut w = Vec::with_capacity(Self::WORDS);
-        w.push(self.t0);
-        w.push(self.h);
-        w.extend_from_slice(&self.y0);
+    /// Its exact f64 contents (start, length, y0, coefficients; `WORDS` words), for
+    /// saved states.
+    pub fn write(&self, w: &mut Writer) {
+        w.f64(self.t0).f64(self.h).f64s(&self.y0);
         for c in &self.coeffs {
-            w.extend_from_slice(c);
+            w.f64s(c);
         }
-        w
     }
 
-    /// The inverse of `to_words`; `None` for a wrong length or non-finite words.
-    pub fn from_words(w: &[f64]) -> Option<Self> {
-        if w.len() != Self::WORDS || !w.iter().all(|v| v.is_finite()) || !(w[1] > 0.0) {
-            return None;
+    /// The inverse of `write`; refuses non-finite words or a length that is not > 0,
+    /// naming `what`.
+    pub fn read(r: &mut Reader, what: &str) -> Result<Self, String> {
+        let t0 = r.f64(what)?;
+        let h = r.f64(what)?;
+        if !(h > 0.0) {
+            return Err(format!("saved {what} is malformed (length {h})"));
         }
         let mut p = DensePolynomial {
-            t0: w[0],
-            h: w[1],
-            y0: [0.0; N],
+            t0,
+            h,
+            y0: r.f64s::<N>(what)?,
             coeffs: [[0.0; 4]; N],
         };
-        p.y0.copy_from_slice(&w[2..2 + N]);
-        for (i, c) in p.coeffs.iter_mut().enumerate() {
-            c.copy_from_slice(&w[2 + N + 4 * i..2 + N + 4 * i + 4]);
+        for c in p.coeffs.iter_mut() {
+            *c = r.f64s::<4>(what)?;
         }
-        Some(p)
+        Ok(p)
     }
 
     /// The first `n` components at `t` (n at most the `n` it was built with), as

@@ -47,6 +47,8 @@ impl<const N: usize> Integrator<N> {
             last_step: None,
             y_old: [0.0; N],
             f_old: [0.0; N],
+            ahead: None,
+            deferred: 0,
         })
     }
 
@@ -59,9 +61,8 @@ impl<const N: usize> Integrator<N> {
     pub fn settings(&self) -> &Settings<N> {
         &self.settings
     }
-    pub fn time(&self) -> f64 {
-        self.t
-    }
+    /// The state at the end of the last accepted step: at `time()` unless a step was
+    /// taken ahead of it (`serve_to`; `state_at_time()` answers at `time()` always).
     pub fn y(&self) -> &[f64; N] {
         &self.y
     }
@@ -81,12 +82,16 @@ impl<const N: usize> Integrator<N> {
         }
     }
 
-    /// To be called when the system's right-hand side changed (new inputs): the stored
-    /// derivative is evaluated again at the next advance.
+    /// To be called when the system's right-hand side changed (new inputs): a step taken
+    /// ahead is settled (it assumed the old system) and the stored derivative is
+    /// evaluated again at the next advance.
     pub fn system_changed(&mut self) {
+        self.settle();
         self.f_valid = false;
     }
 
+    /// The integrator's own state (at the end of a step taken ahead, whose served part
+    /// is `step_ahead_state()`).
     pub fn state(&self) -> SolverState<N> {
         SolverState {
             t: self.t,
@@ -114,6 +119,8 @@ impl<const N: usize> Integrator<N> {
         self.f_valid = state.dydt.is_some();
         self.f = state.dydt.unwrap_or([0.0; N]);
         self.last_step = None;
+        self.ahead = None;
+        self.deferred = 0;
         Ok(())
     }
 

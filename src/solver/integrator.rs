@@ -1,6 +1,7 @@
 //! The stepping loop: Dormand-Prince steps under PI control, ended exactly at requested
 //! times and at located events.
 
+use super::ahead::StepAhead;
 use super::control::Controller;
 use super::event_steps::Located;
 use super::events::Event;
@@ -39,6 +40,10 @@ pub struct Integrator<const N: usize> {
     pub(super) last_step: Option<(f64, f64)>,
     pub(super) y_old: [f64; N],
     pub(super) f_old: [f64; N],
+    /// The step taken ahead of the time served (`serve_to`), if any.
+    pub(super) ahead: Option<StepAhead<N>>,
+    /// Events located at the end of a step taken ahead, not yet fired.
+    pub(super) deferred: u32,
 }
 
 /// How a step attempt was sized.
@@ -63,46 +68,16 @@ enum Aim {
 }
 
 impl<const N: usize> Integrator<N> {
-    /// Integrates to exactly `t_end`, calling `on_event` at each located event (with the
-    /// state there) after the system's `switch`. On error the integrator stays at its
-    /// last accepted step.
-    ///
-    /// On a CPU with AVX the same code runs compiled for AVX (chosen at run time, so the
-    /// library still runs on any x86-64): three-operand instructions and four-wide
-    /// vectors. Without FMA contraction every operation rounds as in SSE2, so both paths
-    /// give bit-identical results.
-    pub fn advance_to<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t_end: f64,
-        on_event: &mut impl FnMut(&Event, &[f64; N]),
-    ) -> Result<(), SolverError> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU supports AVX, checked just above.
-            return unsafe { self.advance_to_avx(sys, t_end, on_event) };
-        }
-        self.advance_to_any(sys, t_end, on_event)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn advance_to_avx<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t_end: f64,
-        on_event: &mut impl FnMut(&Event, &[f64; N]),
-    ) -> Result<(), SolverError> {
-        self.advance_to_any(sys, t_end, on_event)
-    }
-
-    /// `advance_to` for whatever instruction set the caller is compiled for (inlined into
-    /// each caller for that reason).
+    /// Integrates to exactly `t_end` (`advance_to`, for whatever instruction set the
+    /// caller is compiled for; inlined into each caller for that reason). Events located
+    /// exactly at `t_end` when that is after `defer_after` are not fired but kept in
+    /// `deferred` (a step taken ahead, docs/architecture.md "solver").
     #[inline(always)]
-    fn advance_to_any<S: OdeSystem<N>>(
+    pub(super) fn advance_to_any<S: OdeSystem<N>>(
         &mut self,
         sys: &mut S,
         t_end: f64,
+        defer_after: f64,
         on_event: &mut impl FnMut(&Event, &[f64; N]),
     ) -> Result<(), SolverError> {
         if !(t_end.is_finite() && t_end >= self.t) {
@@ -339,7 +314,10 @@ impl<const N: usize> Integrator<N> {
                     .accepted(h, err, &mut self.err_prev, after_reject);
             }
             after_reject = false;
-            if fired != 0 {
+            if fired != 0 && self.t > defer_after && self.t >= t_end {
+                // Beyond the time served from a step taken ahead: reported when reached.
+                self.deferred = fired;
+            } else if fired != 0 {
                 if let Err(e) = self.fire(sys, fired, on_event) {
                     return Err(self.fail(h_at_start, e));
                 }

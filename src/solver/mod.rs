@@ -9,8 +9,11 @@
 //!   state i is measured against `rtol * scale[i]` (see [`Settings`]).
 //! - `Integrator<N>::new(settings, t0, y0)`, `advance_to(&sys, t_end, &mut on_event)`
 //!   integrates exactly to `t_end` and keeps its natural step size for the next call;
+//!   `serve_to` serves a call much shorter than the natural step from one step taken
+//!   past it (`time()`, `state_at_time()` at the served time, `settle()`);
 //!   `state()` / `set_state()` and `SolverState::{to_bytes, from_bytes}`.
 
+mod ahead;
 mod control;
 mod dense;
 mod event_steps;
@@ -21,6 +24,7 @@ mod rk_step;
 mod state;
 mod tableau;
 
+pub use ahead::StepAhead;
 pub use control::Controller;
 pub use dense::DensePolynomial;
 pub use events::Event;

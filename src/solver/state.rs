@@ -1,6 +1,8 @@
 //! The integrator's state: everything that decides how it continues, as plain data
 //! and as versioned bytes.
 
+use crate::codec::{Reader, Writer};
+
 /// Counters since the start.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
@@ -40,27 +42,25 @@ impl<const N: usize> SolverState<N> {
     /// Length of `to_bytes()`.
     pub const BYTES: usize = 8 + 4 + 4 + 3 * 8 + N * 8 + 4 + N * 8 + 4 + 4 + 4 + 4 * 8;
 
-    /// Little-endian bytes: magic, format version, N, then f64 bit patterns and counters.
+    /// Little-endian bytes (`crate::codec`): magic, format version, N, then f64 bit
+    /// patterns and counters.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(Self::BYTES);
-        out.extend_from_slice(&MAGIC);
-        out.extend_from_slice(&VERSION.to_le_bytes());
-        out.extend_from_slice(&(N as u32).to_le_bytes());
-        for v in [self.t, self.h, self.err_prev].iter().chain(self.y.iter()) {
-            out.extend_from_slice(&v.to_bits().to_le_bytes());
-        }
-        out.extend_from_slice(&u32::from(self.dydt.is_some()).to_le_bytes());
-        for v in self.dydt.unwrap_or([0.0; N]).iter() {
-            out.extend_from_slice(&v.to_bits().to_le_bytes());
-        }
-        out.extend_from_slice(&u32::from(self.event_signs.is_some()).to_le_bytes());
-        out.extend_from_slice(&self.event_signs.unwrap_or(0).to_le_bytes());
-        out.extend_from_slice(&self.events_here.to_le_bytes());
+        let mut w = Writer {
+            bytes: Vec::with_capacity(Self::BYTES),
+        };
+        w.bytes.extend_from_slice(&MAGIC);
+        w.u32(VERSION).u32(N as u32);
+        w.f64s(&[self.t, self.h, self.err_prev]).f64s(&self.y);
+        w.u32(u32::from(self.dydt.is_some()))
+            .f64s(&self.dydt.unwrap_or([0.0; N]));
+        w.u32(u32::from(self.event_signs.is_some()))
+            .u32(self.event_signs.unwrap_or(0))
+            .u32(self.events_here);
         let s = &self.stats;
         for c in [s.steps, s.rejected, s.rhs_evals, s.events] {
-            out.extend_from_slice(&c.to_le_bytes());
+            w.u64(c);
         }
-        out
+        w.bytes
     }
 
     /// Reads `to_bytes()`; refuses a buffer of another format, version, size or with
@@ -69,14 +69,14 @@ impl<const N: usize> SolverState<N> {
         if bytes.len() < 16 || bytes[..8] != MAGIC {
             return Err("not an integrator state (bad magic)".into());
         }
-        let mut r = Reader { bytes, at: 8 };
-        let version = r.u32();
+        let mut r = Reader::new(&bytes[8..]);
+        let version = r.u32("the integrator state's version")?;
         if version != VERSION {
             return Err(format!(
                 "integrator state version {version}, expected {VERSION}"
             ));
         }
-        let n = r.u32() as usize;
+        let n = r.u32("the integrator state's size")? as usize;
         if n != N {
             return Err(format!("integrator state has {n} states, expected {N}"));
         }
@@ -87,36 +87,37 @@ impl<const N: usize> SolverState<N> {
                 Self::BYTES
             ));
         }
-        let t = r.f64();
-        let h = r.f64();
-        let err_prev = r.f64();
+        // The bits as they are: `check` names a non-finite value by its role.
+        let bits = |r: &mut Reader| r.u64("the integrator state").map(f64::from_bits);
+        let (t, h, err_prev) = (bits(&mut r)?, bits(&mut r)?, bits(&mut r)?);
         let mut y = [0.0; N];
         for v in &mut y {
-            *v = r.f64();
+            *v = bits(&mut r)?;
         }
-        let dydt_known = r.u32();
+        let dydt_known = r.u32("the integrator state")?;
         let mut dydt = [0.0; N];
         for v in &mut dydt {
-            *v = r.f64();
+            *v = bits(&mut r)?;
         }
         let dydt = match dydt_known {
             0 => None,
             1 => Some(dydt),
             other => return Err(format!("integrator state: bad derivative flag {other}")),
         };
-        let known = r.u32();
-        let signs = r.u32();
-        let events_here = r.u32();
+        let known = r.u32("the integrator state")?;
+        let signs = r.u32("the integrator state")?;
+        let events_here = r.u32("the integrator state")?;
         let event_signs = match known {
             0 => None,
             1 => Some(signs),
             other => return Err(format!("integrator state: bad event flag {other}")),
         };
+        let mut count = || r.u64("the integrator state's counters");
         let stats = Stats {
-            steps: r.u64(),
-            rejected: r.u64(),
-            rhs_evals: r.u64(),
-            events: r.u64(),
+            steps: count()?,
+            rejected: count()?,
+            rhs_evals: count()?,
+            events: count()?,
         };
         let state = SolverState {
             t,
@@ -155,28 +156,5 @@ impl<const N: usize> SolverState<N> {
             }
         }
         Ok(())
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take<const K: usize>(&mut self) -> [u8; K] {
-        let mut b = [0u8; K];
-        b.copy_from_slice(&self.bytes[self.at..self.at + K]);
-        self.at += K;
-        b
-    }
-    fn u32(&mut self) -> u32 {
-        u32::from_le_bytes(self.take())
-    }
-    fn u64(&mut self) -> u64 {
-        u64::from_le_bytes(self.take())
-    }
-    fn f64(&mut self) -> f64 {
-        f64::from_bits(self.u64())
     }
 }
