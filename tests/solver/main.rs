@@ -3,4 +3,5 @@
 
 mod solver_accuracy;
 mod solver_events;
+mod solver_serve;
 mod solver_state;
