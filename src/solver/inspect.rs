@@ -125,7 +125,8 @@ impl<const N: usize> Integrator<N> {
     }
 
     /// The state at `t` within the last accepted step, from the continuous extension;
-    /// `None` outside it or when there is no such step (after `set_state`).
+    /// `None` outside it or when there is no such step (after `set_state`, or after a
+    /// step ahead was undone).
     pub fn dense(&self, t: f64) -> Option<[f64; N]> {
         let (t0, h) = self.last_step?;
         if !(t >= t0 && t <= self.t) {
