@@ -96,7 +96,7 @@ impl<const N: usize> DensePolynomial<N> {
     pub fn read(r: &mut Reader, what: &str) -> Result<Self, String> {
         let t0 = r.f64(what)?;
         let h = r.f64(what)?;
-        if !(h > 0.0) {
+        if h <= 0.0 {
             return Err(format!("saved {what} is malformed (length {h})"));
         }
         let mut p = DensePolynomial {
