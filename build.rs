@@ -16,6 +16,8 @@ mod fmi2;
 mod glue;
 #[path = "modelDescription/build/markdown.rs"]
 mod markdown;
+#[path = "modelDescription/build/model_exchange.rs"]
+mod model_exchange;
 #[path = "modelDescription/build/package.rs"]
 mod package;
 #[path = "modelDescription/build/schema.rs"]

@@ -4,6 +4,7 @@
 //! interface is one more element before CoSimulation (`interfaces`) and its state
 //! derivatives one more list in ModelStructure.
 
+use crate::model_exchange;
 use crate::spec::{self, Causality, Initial, Spec, Start, Type, Variability};
 use crate::xml::{attr, optional, Attribute, Writer};
 
@@ -21,6 +22,10 @@ pub fn write(spec: &Spec, guid: &str) -> String {
             attr("license", &m.license),
             attr("generationTool", "double_helical_gear build.rs"),
             attr("variableNamingConvention", "structured"),
+            attr(
+                "numberOfEventIndicators",
+                model_exchange::NUMBER_OF_EVENT_INDICATORS,
+            ),
         ],
     );
     interfaces(&mut w, spec);
@@ -55,6 +60,33 @@ pub fn write(spec: &Spec, guid: &str) -> String {
 /// The interfaces (src/fmi2 implements each capability for real; docs/fmi.md,
 /// "Capabilities").
 fn interfaces(w: &mut Writer, spec: &Spec) {
+    let me = model_exchange::model_exchange(&spec.model.name);
+    let flag = |b: Option<bool>| b.unwrap_or(false);
+    w.empty(
+        "ModelExchange",
+        &[
+            attr("modelIdentifier", &me.model_identifier),
+            attr("needsExecutionTool", flag(me.needs_execution_tool)),
+            attr(
+                "completedIntegratorStepNotNeeded",
+                flag(me.completed_integrator_step_not_needed),
+            ),
+            attr(
+                "canBeInstantiatedOnlyOncePerProcess",
+                flag(me.can_be_instantiated_only_once_per_process),
+            ),
+            attr(
+                "canNotUseMemoryManagementFunctions",
+                flag(me.can_not_use_memory_management_functions),
+            ),
+            attr("canGetAndSetFMUstate", flag(me.can_get_and_set_fmu_state)),
+            attr("canSerializeFMUstate", flag(me.can_serialize_fmu_state)),
+            attr(
+                "providesDirectionalDerivative",
+                flag(me.provides_directional_derivative),
+            ),
+        ],
+    );
     w.empty(
         "CoSimulation",
         &[
@@ -145,7 +177,8 @@ fn scalar_variable(w: &mut Writer, spec: &Spec, v: &spec::Variable) {
         .declared_type
         .as_ref()
         .filter(|t| spec.enumeration(t).is_some());
-    // Attributes in the schema's order (declaredType, unit, displayUnit, min, max, start).
+    // Attributes in the schema's order (declaredType, unit, displayUnit, min, max, start,
+    // derivative).
     let element = match v.ty {
         Type::Real => "Real",
         Type::Integer => "Integer",
@@ -161,6 +194,7 @@ fn scalar_variable(w: &mut Writer, spec: &Spec, v: &spec::Variable) {
             ("min", number(v.min)),
             ("max", number(v.max)),
             ("start", start),
+            optional("derivative", model_exchange::derivative_attribute(spec, v)),
         ],
     );
     w.close();
@@ -172,6 +206,7 @@ fn causality(c: Causality) -> &'static str {
         Causality::Output => "output",
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Local => "local",
     }
 }
 
@@ -190,12 +225,15 @@ fn initial(i: Initial) -> &'static str {
     }
 }
 
-/// The 1-based indices (in ModelVariables) of the outputs and of the InitialUnknowns
-/// with their dependencies: outputs on every input and model parameter (the solver
-/// options change no output's definition), calculated parameters on what they are made
-/// of. Outputs list no dependencies: FMI 2.0 then assumes every known, the safe
-/// over-statement.
-pub fn structure(spec: &Spec) -> (Vec<u32>, Vec<(u32, Vec<u32>)>) {
+/// A list of ModelStructure: 1-based indices in ModelVariables with their dependencies.
+pub type Unknowns = Vec<(u32, Vec<u32>)>;
+
+/// The outputs, the state derivatives and the InitialUnknowns with their dependencies:
+/// outputs on every input and model parameter (the solver options change no output's
+/// definition), calculated parameters on what they are made of, the Model Exchange
+/// states and derivatives (`model_exchange`) as they give. Outputs list no
+/// dependencies: FMI 2.0 then assumes every known, the safe over-statement.
+pub fn structure(spec: &Spec) -> (Vec<u32>, Unknowns, Unknowns) {
     let index_of = |name: &str| {
         spec.variable
             .iter()
@@ -232,25 +270,39 @@ pub fn structure(spec: &Spec) -> (Vec<u32>, Vec<(u32, Vec<u32>)>) {
             _ => {}
         }
     }
-    (outputs, initial_unknowns)
+    let plain = |u: &fmi_schema::fmi2::Fmi2VariableDependency| (u.index, u.dependencies.clone());
+    initial_unknowns.extend(
+        model_exchange::initial_unknowns(spec, &knowns)
+            .iter()
+            .map(plain),
+    );
+    initial_unknowns.sort_by_key(|u| u.0);
+    let derivatives = model_exchange::derivatives(spec)
+        .unknowns
+        .iter()
+        .map(plain)
+        .collect();
+    (outputs, derivatives, initial_unknowns)
 }
 
 fn model_structure(w: &mut Writer, spec: &Spec) {
-    let (outputs, initial_unknowns) = structure(spec);
+    let (outputs, derivatives, initial_unknowns) = structure(spec);
     w.open("ModelStructure", &[]);
     w.open("Outputs", &[]);
     for index in outputs {
         w.empty("Unknown", &[attr("index", index)]);
     }
     w.close();
-    w.open("InitialUnknowns", &[]);
-    for (index, deps) in initial_unknowns {
-        let deps: Vec<String> = deps.iter().map(u32::to_string).collect();
-        w.empty(
-            "Unknown",
-            &[attr("index", index), attr("dependencies", deps.join(" "))],
-        );
+    for (list, unknowns) in [("Derivatives", derivatives), ("InitialUnknowns", initial_unknowns)] {
+        w.open(list, &[]);
+        for (index, deps) in unknowns {
+            let deps: Vec<String> = deps.iter().map(u32::to_string).collect();
+            w.empty(
+                "Unknown",
+                &[attr("index", index), attr("dependencies", deps.join(" "))],
+            );
+        }
+        w.close();
     }
-    w.close();
     w.close();
 }

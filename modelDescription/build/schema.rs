@@ -31,7 +31,10 @@ fn co_simulation(model_identifier: &str) -> schema::CoSimulation {
 fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
     let m = &spec.model;
     let variables: Vec<schema::ScalarVariable> =
-        spec.variable.iter().map(scalar_variable).collect();
+        spec.variable
+            .iter()
+            .map(|v| scalar_variable(v, crate::model_exchange::derivative_attribute(spec, v)))
+            .collect();
     schema::Fmi2ModelDescription {
         fmi_version: "2.0".to_owned(),
         model_name: m.name.clone(),
@@ -41,6 +44,8 @@ fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
         license: Some(m.license.clone()),
         generation_tool: Some("double_helical_gear build.rs".to_owned()),
         variable_naming_convention: Some("structured".to_owned()),
+        number_of_event_indicators: Some(crate::model_exchange::NUMBER_OF_EVENT_INDICATORS),
+        model_exchange: Some(crate::model_exchange::model_exchange(&m.name)),
         co_simulation: Some(co_simulation(&m.name)),
         log_categories: Some(schema::LogCategories {
             categories: spec
@@ -107,13 +112,15 @@ fn unit(u: &spec::Unit) -> schema::Fmi2Unit {
     }
 }
 
-fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
+/// `derivative`: the index of the state of a state derivative.
+fn scalar_variable(v: &spec::Variable, derivative: Option<u32>) -> schema::ScalarVariable {
     let elem = match (v.ty, v.start) {
         (Type::Real, start) => schema::ScalarVariableElement::Real(schema::Real {
             start: match start {
                 Some(Start::Real(s)) => Some(s),
                 _ => None,
             },
+            derivative,
             ..Default::default()
         }),
         (Type::Integer, start) => schema::ScalarVariableElement::Integer(schema::Integer {
@@ -141,6 +148,7 @@ fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
             Causality::Output => schema::Causality::Output,
             Causality::Parameter => schema::Causality::Parameter,
             Causality::CalculatedParameter => schema::Causality::CalculatedParameter,
+            Causality::Local => schema::Causality::Local,
         },
         variability: Some(match v.variability {
             Variability::Continuous => schema::Variability::Continuous,
@@ -156,7 +164,7 @@ fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
 }
 
 fn model_structure(spec: &Spec) -> schema::ModelStructure {
-    let (outputs, initial_unknowns) = crate::fmi2::structure(spec);
+    let (outputs, derivatives, initial_unknowns) = crate::fmi2::structure(spec);
     let unknown = |(index, dependencies): (u32, Vec<u32>)| schema::Fmi2VariableDependency {
         index,
         dependencies,
@@ -169,7 +177,9 @@ fn model_structure(spec: &Spec) -> schema::ModelStructure {
                 .map(|i| unknown((i, Vec::new())))
                 .collect(),
         },
-        derivatives: schema::Derivatives::default(),
+        derivatives: schema::Derivatives {
+            unknowns: derivatives.into_iter().map(unknown).collect(),
+        },
         initial_unknowns: schema::InitialUnknowns {
             unknowns: initial_unknowns.into_iter().map(unknown).collect(),
         },

@@ -8,6 +8,7 @@ mod gear;
 mod geometry;
 pub mod mesh;
 mod modes;
+mod noise;
 mod outputs;
 mod params;
 mod rhs;
