@@ -1,6 +1,6 @@
 """Shared fixtures of the fmpy conformance suite.
 
-tests/fmpy_suite.rs runs this suite with the packaged FMU, the directory of the Rust
+tests/fmu/fmpy_suite.rs runs this suite with the packaged FMU, the directory of the Rust
 in-process reference runs and a scratch directory in the environment:
 DHG_FMU_PATH, DHG_FMPY_REFERENCE_DIR, DHG_FMPY_WORK_DIR.
 """
@@ -64,7 +64,7 @@ def load_step(reference_dir):
 
 
 def read_reference(path):
-    """A reference CSV written by tests/fmpy_suite.rs, as a structured array."""
+    """A reference CSV written by tests/fmu/fmpy_suite.rs, as a structured array."""
     return np.genfromtxt(path, delimiter=",", names=True, deletechars="", dtype=np.float64)
 
 

@@ -1,7 +1,7 @@
 """The paper's case with a load-torque step at mid-run, through `fmpy.simulate_fmu`.
 
 The FMU is compared with the Rust in-process `Simulation` (reference CSVs written by
-tests/fmpy_suite.rs on the same schedule), and with itself at communication steps from
+tests/fmu/fmpy_suite.rs on the same schedule), and with itself at communication steps from
 1e-6 s to 1e-3 s.
 
 How fmpy drives the inputs (fmpy 0.3.32, simulation.py, `simulateCS` and `Input`): at each

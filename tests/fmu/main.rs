@@ -5,6 +5,7 @@
 #[path = "../support/fmu.rs"]
 mod fmu_support;
 
+mod fmpy_suite;
 mod fmu_contact;
 mod fmu_ldd;
 mod fmu_me_misuse;

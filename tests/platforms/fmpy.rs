@@ -1,7 +1,7 @@
 //! What fmpy (the pinned version of `tests/requirements.txt`) sees in the archive:
 //! `fmpy info` and `fmpy.supported_platforms` list exactly the packaged platforms.
 //!
-//! The Python is the fmpy suite's `<target dir>/pyenv` when it has fmpy (tests/fmpy_suite.rs
+//! The Python is the fmpy suite's `<target dir>/pyenv` when it has fmpy (tests/fmu/fmpy_suite.rs
 //! makes it), else a small venv `<target dir>/pyenv-platforms` with fmpy alone, pinned to
 //! the same version, so this test binary also runs on its own.
 
