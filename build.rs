@@ -11,6 +11,8 @@
 mod glue;
 #[path = "modelDescription/build/markdown.rs"]
 mod markdown;
+#[path = "modelDescription/build/model_exchange.rs"]
+mod model_exchange;
 #[path = "modelDescription/build/package.rs"]
 mod package;
 #[path = "modelDescription/build/spec.rs"]

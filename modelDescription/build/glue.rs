@@ -153,7 +153,7 @@ fn fill(spec: &Spec, w: &mut String) -> Result<(), String> {
         ("fill_inputs", "t: &Torques", String::new()),
         (
             "fill_simulation",
-            "o: &Outputs, g: &Geometry, static_force: f64",
+            "o: &Outputs, x: &[f64; N_STATES], dx: &[f64; N_STATES], g: &Geometry, static_force: f64",
             String::new(),
         ),
     ];
@@ -181,6 +181,7 @@ fn fill(spec: &Spec, w: &mut String) -> Result<(), String> {
                 2,
                 format!("c.integer[{slot}] = integer_output(o, {variant})"),
             ),
+            "RealLocal" => (2, format!("c.real[{slot}] = local(x, dx, {variant})")),
             "RealCalculated" => (
                 2,
                 format!("c.real[{slot}] = calculated(g, static_force, {variant})"),

@@ -14,6 +14,8 @@ pub fn variables_table(spec: &Spec) -> String {
             Causality::Parameter if v.variability == Variability::Fixed => "parameter",
             Causality::Parameter => "parameter (tunable)",
             Causality::CalculatedParameter => "calculated parameter",
+            Causality::Local if v.derivative.is_some() => "local (state derivative)",
+            Causality::Local => "local (state)",
         };
         let ty = match v.ty {
             Type::Real => "Real",

@@ -133,6 +133,8 @@ pub enum Causality {
     Output,
     Parameter,
     CalculatedParameter,
+    /// A Model Exchange state or state derivative (docs/fmi.md, "Model Exchange").
+    Local,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -178,6 +180,8 @@ pub struct Variable {
     /// A parameter's path in `Setup` (default `params.<name in snake_case>`).
     pub field: Option<String>,
     pub depends_on: Option<Vec<String>>,
+    /// A state derivative: the name of its state (a continuous Real local).
+    pub derivative: Option<String>,
     pub description: String,
 }
 
@@ -307,6 +311,20 @@ impl Spec {
             }
             if v.depends_on.is_some() != (v.causality == Causality::CalculatedParameter) {
                 return bad("depends_on is given exactly for calculated parameters");
+            }
+            let continuous_local = v.causality == Causality::Local
+                && v.ty == Type::Real
+                && v.variability == Variability::Continuous;
+            if v.causality == Causality::Local && !continuous_local {
+                return bad("a local is a continuous Real (a state or a state derivative)");
+            }
+            if let Some(state) = &v.derivative {
+                let is_state = |k: &&Variable| {
+                    &k.name == state && k.causality == Causality::Local && k.derivative.is_none()
+                };
+                if !continuous_local || !self.variable.iter().any(|k| is_state(&k)) {
+                    return bad("derivative names no state (a local that is no derivative)");
+                }
             }
         }
         for v in &self.variable {

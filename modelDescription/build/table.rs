@@ -5,11 +5,12 @@ use crate::spec::{family, Causality, Spec, Start, Type, Variability};
 use std::fmt::Write;
 
 /// The groups, in the order of the generated `Kind` enum.
-const GROUPS: [(Type, Causality, &str); 8] = [
+const GROUPS: [(Type, Causality, &str); 9] = [
     (Type::Real, Causality::Input, "RealInput"),
     (Type::Real, Causality::Output, "RealOutput"),
     (Type::Real, Causality::Parameter, "RealParameter"),
     (Type::Real, Causality::CalculatedParameter, "RealCalculated"),
+    (Type::Real, Causality::Local, "RealLocal"),
     (Type::Integer, Causality::Output, "IntegerOutput"),
     (Type::Integer, Causality::Parameter, "IntegerParameter"),
     (
@@ -104,7 +105,7 @@ pub fn rust_table(spec: &Spec, guid: &str) -> Result<String, String> {
         let part = match v.causality {
             Causality::Input => "Inputs",
             Causality::Parameter => "Parameters",
-            Causality::Output | Causality::CalculatedParameter => "Simulation",
+            Causality::Output | Causality::CalculatedParameter | Causality::Local => "Simulation",
         };
         access[v.vr as usize] = format!(
             "Some(Access {{ index: {i}, slot: {}, family: Family::{}, part: Part::{part} }})",

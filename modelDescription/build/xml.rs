@@ -1,6 +1,7 @@
 //! modelDescription.xml, written through `fmi_schema::fmi2` and completed where those
 //! types cannot express FMI 2.0 (see `complete`).
 
+use crate::model_exchange;
 use crate::spec::{self, Causality, Initial, Spec, Start, Type, Variability};
 use fmi_schema::fmi2 as schema;
 use hard_xml::xmlparser::{ElementEnd, Token, Tokenizer};
@@ -49,8 +50,11 @@ pub fn model_description(spec: &Spec) -> Result<(String, String), String> {
 
 fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
     let m = &spec.model;
-    let variables: Vec<schema::ScalarVariable> =
-        spec.variable.iter().map(scalar_variable).collect();
+    let variables: Vec<schema::ScalarVariable> = spec
+        .variable
+        .iter()
+        .map(|v| scalar_variable(v, model_exchange::derivative_attribute(spec, v)))
+        .collect();
     schema::Fmi2ModelDescription {
         fmi_version: "2.0".to_owned(),
         model_name: m.name.clone(),
@@ -60,6 +64,8 @@ fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
         license: Some(m.license.clone()),
         generation_tool: Some(format!("double_helical_gear build.rs (fmi-schema)")),
         variable_naming_convention: Some("structured".to_owned()),
+        number_of_event_indicators: Some(model_exchange::NUMBER_OF_EVENT_INDICATORS),
+        model_exchange: Some(model_exchange::model_exchange(&m.name)),
         co_simulation: Some(co_simulation(&m.name)),
         log_categories: Some(schema::LogCategories {
             categories: spec
@@ -126,13 +132,15 @@ fn unit(u: &spec::Unit) -> schema::Fmi2Unit {
     }
 }
 
-fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
+/// `derivative`: the index of the state of a state derivative.
+fn scalar_variable(v: &spec::Variable, derivative: Option<u32>) -> schema::ScalarVariable {
     let elem = match (v.ty, v.start) {
         (Type::Real, start) => schema::ScalarVariableElement::Real(schema::Real {
             start: match start {
                 Some(Start::Real(s)) => Some(s),
                 _ => None,
             },
+            derivative,
             ..Default::default()
         }),
         (Type::Integer, start) => schema::ScalarVariableElement::Integer(schema::Integer {
@@ -160,6 +168,7 @@ fn scalar_variable(v: &spec::Variable) -> schema::ScalarVariable {
             Causality::Output => schema::Causality::Output,
             Causality::Parameter => schema::Causality::Parameter,
             Causality::CalculatedParameter => schema::Causality::CalculatedParameter,
+            Causality::Local => schema::Causality::Local,
         },
         variability: Some(match v.variability {
             Variability::Continuous => schema::Variability::Continuous,
@@ -225,9 +234,11 @@ fn model_structure(spec: &Spec) -> schema::ModelStructure {
             _ => {}
         }
     }
+    initial_unknowns.extend(model_exchange::initial_unknowns(spec, &model_knowns));
+    initial_unknowns.sort_by_key(|u| u.index);
     schema::ModelStructure {
         outputs: schema::Outputs { unknowns: outputs },
-        derivatives: schema::Derivatives::default(),
+        derivatives: model_exchange::derivatives(spec),
         initial_unknowns: schema::InitialUnknowns {
             unknowns: initial_unknowns,
         },

@@ -69,18 +69,25 @@ impl Run {
                 self.cache.fill_inputs(&torques);
             }
             Part::Simulation => {
-                self.simulation()?;
-                let simulation = self.simulation.as_ref().expect("built above");
-                self.cache.fill_simulation(simulation, self.static_force);
+                let static_force = self.static_force;
+                let (outputs, x, dx, geometry) = {
+                    let now = self.now()?;
+                    let geometry = now.model.geometry().clone();
+                    (now.outputs(), now.x, now.derivatives(), geometry)
+                };
+                self.cache
+                    .fill_simulation(&outputs, &x, &dx, &geometry, static_force);
             }
         }
         Ok(())
     }
 
-    /// The torque inputs now: the simulation's once initialized, else those set so far.
+    /// The torque inputs now: the importer's in Model Exchange, the simulation's once
+    /// initialized, else those set so far.
     fn torques(&self) -> Torques {
-        match &self.simulation {
-            Some(s) if self.state.is_initialized() => s.torques(),
+        match (&self.me, &self.simulation) {
+            (Some(me), _) => me.torques,
+            (None, Some(s)) if self.state.is_initialized() => s.torques(),
             _ => self.setup.torques,
         }
     }
@@ -124,14 +131,14 @@ impl Run {
                 v.vr,
                 state.name()
             )),
-            Causality::Output | Causality::CalculatedParameter => Err(format!(
+            Causality::Output | Causality::CalculatedParameter | Causality::Local => Err(format!(
                 "{} (value reference {}) is {}: it cannot be set",
                 v.name,
                 v.vr,
-                if v.causality == Causality::Output {
-                    "an output"
-                } else {
-                    "a calculated parameter"
+                match v.causality {
+                    Causality::Output => "an output",
+                    Causality::Local => "a state or state derivative (fmi2SetContinuousStates)",
+                    _ => "a calculated parameter",
                 }
             )),
         }
@@ -140,7 +147,11 @@ impl Run {
     fn apply(&mut self, v: &Variable, value: Value) -> Result<(), String> {
         use Value::*;
         if let (Kind::RealInput(var), Real(x)) = (v.kind, value) {
-            if self.state.is_initialized() {
+            if let Some(me) = self.me.as_mut() {
+                // Model Exchange: the importer's input, held until it sets another.
+                values::set_input(&mut me.torques, var, x);
+                self.simulation_changed();
+            } else if self.state.is_initialized() {
                 let simulation = self.simulation.as_mut().ok_or("no simulation")?;
                 let mut torques = simulation.torques();
                 values::set_input(&mut torques, var, x);

@@ -9,8 +9,7 @@
 
 use super::table::{Part, N_BOOLEAN, N_INTEGER, N_REAL};
 use super::values;
-use crate::model::Torques;
-use crate::simulation::Simulation;
+use crate::model::{Geometry, Outputs, Torques, N_STATES};
 
 #[derive(Clone)]
 pub struct Cache {
@@ -54,10 +53,17 @@ impl Cache {
         self.filled[Part::Inputs as usize] = true;
     }
 
-    /// `static_force`: F_st at the motor torque of the initialization.
-    pub fn fill_simulation(&mut self, simulation: &Simulation, static_force: f64) {
-        let outputs = simulation.outputs();
-        values::fill_simulation(self, &outputs, simulation.geometry(), static_force);
+    /// The outputs, the states `x` and their derivatives `dx` now; `static_force`: F_st at
+    /// the motor torque of the initialization.
+    pub fn fill_simulation(
+        &mut self,
+        outputs: &Outputs,
+        x: &[f64; N_STATES],
+        dx: &[f64; N_STATES],
+        geometry: &Geometry,
+        static_force: f64,
+    ) {
+        values::fill_simulation(self, outputs, x, dx, geometry, static_force);
         self.filled[Part::Simulation as usize] = true;
     }
 }

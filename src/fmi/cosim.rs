@@ -4,7 +4,7 @@
 
 use super::guard::refuse;
 use super::instance::{Instance, Run};
-use super::machine::{Category, ModelState, Status};
+use super::machine::{Category, Interface, ModelState, Status};
 use super::table::{self, Kind};
 use super::values;
 use crate::model::Torques;
@@ -50,6 +50,8 @@ impl Run {
 
     /// Builds the simulation (parameters validated, initial state); a parameter that
     /// breaks a rule is reported with its name and the rule, and the run goes to `error`.
+    /// Co-Simulation goes on to stepComplete, Model Exchange to eventMode with the initial
+    /// state as the importer's (docs/fmi.md, "Model Exchange").
     pub fn exit_initialization(&mut self) -> Result<(), String> {
         let rates = self.rates;
         let result = self.simulation().and_then(|simulation| {
@@ -61,7 +63,13 @@ impl Run {
         match result {
             Ok(()) => {
                 self.last_successful_time = self.start_time;
-                self.state = ModelState::StepComplete;
+                self.state = match self.interface {
+                    Interface::CoSimulation => ModelState::StepComplete,
+                    Interface::ModelExchange => {
+                        self.start_model_exchange();
+                        ModelState::EventMode
+                    }
+                };
                 Ok(())
             }
             Err(message) => {
@@ -174,7 +182,7 @@ impl Instance {
         }
     }
 
-    fn log_event(&self, event: &ContactEvent) {
+    pub(super) fn log_event(&self, event: &ContactEvent) {
         let helix = if event.helix == 0 { "left" } else { "right" };
         let (from, to) = (event.from.contact(), event.to.contact());
         let what = if to == 0 && from != 0 {

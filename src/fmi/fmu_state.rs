@@ -1,20 +1,23 @@
 //! Saved FMU states and their serialization.
 //!
-//! A saved state is a clone of the instance's `Run`: the parameters, inputs and their
-//! derivatives, the simulation (time, states, step size, counters), the phase and the
-//! cached values. Serialized, an envelope carries a magic, a format version, the GUID of
+//! A saved state is a clone of the instance's `Run`: the interface, the parameters,
+//! inputs and their derivatives, the simulation (time, states, step size, counters), in
+//! Model Exchange the importer's time, states, inputs, the contact modes and indicator
+//! signs (`Me`), the phase and the cached values. Serialized, an envelope carries a magic, a format version, the GUID of
 //! the model description and the body's length, so a foreign, older or truncated buffer
 //! is refused; the body is the run, parameters by value reference.
 
 use super::instance::{start_setup, Instance, Run};
-use super::machine::ModelState;
+use super::machine::{Interface, ModelState};
+use super::model_exchange::{Me, N_INDICATORS};
 use super::table::{self, Kind};
 use super::values::{self, Setup};
-use crate::model::Torques;
+use crate::model::{ContactMode, Torques, N_STATES};
 use crate::simulation::Simulation;
 
 const MAGIC: &[u8; 8] = b"DHGFMU2S";
-const FORMAT_VERSION: u32 = 1;
+/// 2: the interface and the Model Exchange run (eventMode, continuousTimeMode).
+const FORMAT_VERSION: u32 = 2;
 
 impl Instance {
     pub fn save(&self) -> Run {
@@ -27,6 +30,13 @@ impl Instance {
     /// recovers a `stepFailed` instance; `terminated` stays terminated.
     pub fn restore(&mut self, saved: &Run) -> Result<(), String> {
         let current = self.run.state;
+        if saved.interface != self.run.interface {
+            return Err(format!(
+                "the state was saved by a {} instance, this one is {}",
+                saved.interface.name(),
+                self.run.interface.name()
+            ));
+        }
         if current != ModelState::Error && current.is_initialized() != saved.state.is_initialized()
         {
             return Err(format!(
@@ -53,6 +63,8 @@ fn phase_code(state: ModelState) -> u8 {
         ModelState::StepFailed => 3,
         ModelState::Terminated => 4,
         ModelState::Error | ModelState::Fatal => 5,
+        ModelState::EventMode => 6,
+        ModelState::ContinuousTimeMode => 7,
     }
 }
 
@@ -64,6 +76,8 @@ fn phase_of(code: u8) -> Option<ModelState> {
         3 => ModelState::StepFailed,
         4 => ModelState::Terminated,
         5 => ModelState::Error,
+        6 => ModelState::EventMode,
+        7 => ModelState::ContinuousTimeMode,
         _ => return None,
     })
 }
@@ -87,6 +101,10 @@ fn body(s: &Run) -> Vec<u8> {
     let mut body = Vec::new();
     body.push(phase_code(s.state));
     body.push(s.terminated as u8);
+    body.push(match s.interface {
+        Interface::CoSimulation => 0,
+        Interface::ModelExchange => 1,
+    });
     for x in [s.start_time, s.static_force, s.last_successful_time] {
         body.extend_from_slice(&x.to_le_bytes());
     }
@@ -106,7 +124,65 @@ fn body(s: &Run) -> Vec<u8> {
     };
     body.extend_from_slice(&(simulation.len() as u64).to_le_bytes());
     body.extend_from_slice(&simulation);
+    match &s.me {
+        Some(me) if s.state.is_initialized() => {
+            body.push(1);
+            write_me(&mut body, me);
+        }
+        _ => body.push(0),
+    }
     body
+}
+
+/// The Model Exchange run: time, states, inputs, modes (their codes), signs, switches.
+fn write_me(body: &mut Vec<u8>, me: &Me) {
+    body.extend_from_slice(&me.time.to_le_bytes());
+    for x in me.x {
+        body.extend_from_slice(&x.to_le_bytes());
+    }
+    for x in [me.torques.motor, me.torques.load] {
+        body.extend_from_slice(&x.to_le_bytes());
+    }
+    body.extend(me.modes.map(ContactMode::code));
+    body.extend_from_slice(&me.signs.to_le_bytes());
+    body.extend_from_slice(&me.switches.to_le_bytes());
+    for b in me.bias {
+        body.extend_from_slice(&b.to_le_bytes());
+    }
+}
+
+fn read_me(c: &mut Cursor) -> Result<Me, String> {
+    let time = c.f64()?;
+    let mut x = [0.0; N_STATES];
+    for v in x.iter_mut() {
+        *v = c.f64()?;
+    }
+    let torques = Torques {
+        motor: c.f64()?,
+        load: c.f64()?,
+    };
+    let mut modes = [ContactMode::Drive; 2];
+    for m in modes.iter_mut() {
+        *m = ContactMode::from_code(c.u8()?).ok_or("unknown contact mode")?;
+    }
+    let (signs, switches) = (c.u32()?, c.u32()?);
+    let mut bias = [0.0; N_INDICATORS];
+    for b in bias.iter_mut() {
+        *b = c.f64()?;
+    }
+    let finite = time.is_finite() && x.iter().chain(&bias).all(|v| v.is_finite());
+    if !finite || !(torques.motor.is_finite() && torques.load.is_finite()) {
+        return Err("non-finite Model Exchange state".to_owned());
+    }
+    Ok(Me {
+        time,
+        x,
+        modes,
+        torques,
+        signs,
+        switches,
+        bias,
+    })
 }
 
 pub fn serialize(s: &Run) -> Vec<u8> {
@@ -184,6 +260,11 @@ pub fn deserialize(bytes: &[u8]) -> Result<Run, String> {
 fn read_body(c: &mut Cursor) -> Result<Run, String> {
     let state = phase_of(c.u8()?).ok_or("unknown phase")?;
     let terminated = c.u8()? != 0;
+    let interface = match c.u8()? {
+        0 => Interface::CoSimulation,
+        1 => Interface::ModelExchange,
+        _ => return Err("unknown interface".to_owned()),
+    };
     let (start_time, static_force, last_successful_time) = (c.f64()?, c.f64()?, c.f64()?);
     let torques = Torques {
         motor: c.f64()?,
@@ -219,8 +300,25 @@ fn read_body(c: &mut Cursor) -> Result<Run, String> {
     }
     let sim_len = c.u64()? as usize;
     let sim_bytes = c.take(sim_len)?;
+    let me = match c.u8()? {
+        0 => None,
+        1 => Some(read_me(c)?),
+        _ => return Err("bad Model Exchange flag".to_owned()),
+    };
     if !c.0.is_empty() {
         return Err("trailing bytes".to_owned());
+    }
+    let me_states = matches!(
+        state,
+        ModelState::EventMode | ModelState::ContinuousTimeMode
+    );
+    let me_expected = interface == Interface::ModelExchange && state.is_initialized();
+    let cs_states = matches!(state, ModelState::StepComplete | ModelState::StepFailed);
+    if me.is_some() != me_expected
+        || (me_states && interface != Interface::ModelExchange)
+        || (cs_states && interface != Interface::CoSimulation)
+    {
+        return Err("the phase does not fit the interface".to_owned());
     }
     let simulation = if state.is_initialized() {
         let s = &setup;
@@ -232,6 +330,8 @@ fn read_body(c: &mut Cursor) -> Result<Run, String> {
         None
     };
     Ok(Run {
+        interface,
+        me,
         state,
         setup,
         start_time,

@@ -2,7 +2,7 @@
 //! component, the state machine, and panics (caught, answered with `Status::Fatal`).
 
 use super::instance::Instance;
-use super::machine::{Allowed, ModelState, Status};
+use super::machine::{interface_of, Allowed, ModelState, Status};
 use std::cell::{Cell, RefCell};
 use std::ffi::c_void;
 use std::panic::{self, AssertUnwindSafe};
@@ -49,10 +49,11 @@ pub fn catch<T>(body: impl FnOnce() -> T) -> Result<T, String> {
 }
 
 /// The instance behind `c` (a `Box<Instance>` made by an interface's instantiate),
-/// checked: NULL is answered with `Error` (there is no logger to tell), a call in a state
+/// checked: NULL is answered with `Error` (there is no logger to tell), a function of the
+/// other interface (Co-Simulation or Model Exchange, `interface_of`) and a call in a state
 /// the standard does not allow with `Error` and a message naming the function and the
-/// state (nothing changes); a panic in `body` makes the instance fatal and answers
-/// `Fatal` with its message.
+/// rule (nothing changes); a panic in `body` makes the instance fatal and answers `Fatal`
+/// with its message.
 ///
 /// # Safety
 /// `c` is NULL or an instance pointer returned by instantiation and not yet freed.
@@ -66,6 +67,16 @@ pub unsafe fn with_instance(
         return Status::Error;
     }
     let instance = unsafe { &mut *(c as *mut Instance) };
+    let interface = instance.run.interface;
+    if let Some(only) = interface_of(function).filter(|only| *only != interface) {
+        let message = format!(
+            "{function}: {} only; this instance is {}",
+            only.name(),
+            interface.name()
+        );
+        instance.host.error(&message);
+        return Status::Error;
+    }
     if !allowed.contains(&instance.run.state) {
         let state = instance.run.state.name();
         instance

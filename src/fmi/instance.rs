@@ -3,7 +3,8 @@
 //! FMU state holds). No globals, so instances are independent.
 
 use super::cache::Cache;
-use super::machine::{Category, ModelState, Status};
+use super::machine::{Category, Interface, ModelState, Status};
+use super::model_exchange::Me;
 use super::table::{self, Kind, Start};
 use super::values::{self, Setup};
 use crate::model::{Params, Torques};
@@ -88,6 +89,9 @@ impl Host {
 /// fmi2Reset is `Run::default()`.
 #[derive(Clone)]
 pub struct Run {
+    /// The interface of the instance (kept by fmi2Reset; a saved state goes back only
+    /// into an instance of the same interface).
+    pub(super) interface: Interface,
     pub(super) state: ModelState,
     pub(super) setup: Setup,
     pub(super) start_time: f64,
@@ -103,12 +107,17 @@ pub struct Run {
     pub(super) terminated: bool,
     /// The values of this state, computed at the first read after a change.
     pub(super) cache: Cache,
+    /// Model Exchange, once initialized: the importer's time, states and inputs, the
+    /// contact modes and the indicator signs of the last event (docs/fmi.md, "Model
+    /// Exchange"). None in Co-Simulation.
+    pub(super) me: Option<Me>,
 }
 
 impl Default for Run {
     /// Just instantiated, with the start values.
     fn default() -> Run {
         Run {
+            interface: Interface::CoSimulation,
             state: ModelState::Instantiated,
             setup: start_setup(),
             start_time: 0.0,
@@ -121,6 +130,7 @@ impl Default for Run {
             last_successful_time: 0.0,
             terminated: false,
             cache: Cache::default(),
+            me: None,
         }
     }
 }
@@ -136,6 +146,18 @@ impl Run {
 
     pub fn terminated(&self) -> bool {
         self.terminated
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
+    }
+
+    /// Just instantiated for `interface`, with the start values.
+    pub fn new(interface: Interface) -> Run {
+        Run {
+            interface,
+            ..Run::default()
+        }
     }
 
     /// The simulation, built from the setup if there is none yet.
@@ -170,17 +192,22 @@ pub struct Instance {
 }
 
 impl Instance {
+    /// A Co-Simulation instance.
     pub fn new(host: Host) -> Instance {
+        Instance::for_interface(host, Interface::CoSimulation)
+    }
+
+    pub fn for_interface(host: Host, interface: Interface) -> Instance {
         Instance {
             host,
-            run: Run::default(),
+            run: Run::new(interface),
         }
     }
 
     /// fmi2Reset: back to the just-instantiated state with the start values; the host
-    /// (name, logger, logging categories) stays.
+    /// (name, logger, logging categories) and the interface stay.
     pub fn reset(&mut self) {
-        self.run = Run::default();
+        self.run = Run::new(self.run.interface);
     }
 }
 

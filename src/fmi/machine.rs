@@ -1,17 +1,77 @@
 //! The state machine of an instance, the masks of the states each function may be called
-//! in (named by role), the statuses a call answers and the log categories.
+//! in (named by role), the interface each function belongs to, the statuses a call
+//! answers and the log categories.
 
-/// The states of the FMI 2.0 Co-Simulation state machine this FMU can be in (no
-/// asynchronous steps, so no stepInProgress or stepCanceled).
+/// The states of the FMI 2.0 Co-Simulation and Model Exchange state machines this FMU
+/// can be in (no asynchronous steps, so no stepInProgress or stepCanceled). A
+/// Co-Simulation instance never is in eventMode or continuousTimeMode, a Model Exchange
+/// instance never in stepComplete or stepFailed (docs/fmi.md, "Model Exchange").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelState {
     Instantiated,
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
     Fatal,
+}
+
+/// The interface an instance was instantiated for (fmi2Instantiate's fmuType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+}
+
+/// The functions of one interface only (FMI 2.0 names, without the `fmi2` prefix): a call
+/// of one of them on an instance of the other interface is refused, whatever its state.
+const CO_SIMULATION_ONLY: [&str; 9] = [
+    "DoStep",
+    "CancelStep",
+    "SetRealInputDerivatives",
+    "GetRealOutputDerivatives",
+    "GetStatus",
+    "GetRealStatus",
+    "GetIntegerStatus",
+    "GetBooleanStatus",
+    "GetStringStatus",
+];
+const MODEL_EXCHANGE_ONLY: [&str; 10] = [
+    "SetTime",
+    "SetContinuousStates",
+    "GetDerivatives",
+    "GetEventIndicators",
+    "GetContinuousStates",
+    "GetNominalsOfContinuousStates",
+    "EnterEventMode",
+    "NewDiscreteStates",
+    "EnterContinuousTimeMode",
+    "CompletedIntegratorStep",
+];
+
+/// The interface `function` (an exported name such as `fmi2DoStep`) belongs to alone, or
+/// None for the functions both share.
+pub fn interface_of(function: &str) -> Option<Interface> {
+    let name = function.strip_prefix("fmi2").unwrap_or(function);
+    if CO_SIMULATION_ONLY.contains(&name) {
+        Some(Interface::CoSimulation)
+    } else if MODEL_EXCHANGE_ONLY.contains(&name) {
+        Some(Interface::ModelExchange)
+    } else {
+        None
+    }
 }
 
 impl ModelState {
@@ -22,6 +82,8 @@ impl ModelState {
             ModelState::InitializationMode => "initializationMode",
             ModelState::StepComplete => "stepComplete",
             ModelState::StepFailed => "stepFailed",
+            ModelState::EventMode => "eventMode",
+            ModelState::ContinuousTimeMode => "continuousTimeMode",
             ModelState::Terminated => "terminated",
             ModelState::Error => "error",
             ModelState::Fatal => "fatal",
@@ -32,7 +94,11 @@ impl ModelState {
     pub fn is_initialized(self) -> bool {
         matches!(
             self,
-            ModelState::StepComplete | ModelState::StepFailed | ModelState::Terminated
+            ModelState::StepComplete
+                | ModelState::StepFailed
+                | ModelState::EventMode
+                | ModelState::ContinuousTimeMode
+                | ModelState::Terminated
         )
     }
 }
@@ -47,6 +113,8 @@ pub const ANY_BUT_FATAL: Allowed = &[
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
 ];
@@ -56,18 +124,52 @@ pub const SETUP: Allowed = &[Instantiated];
 pub const INIT: Allowed = &[InitializationMode];
 /// Taking a step.
 pub const STEPPING: Allowed = &[StepComplete];
-/// Setting values and input derivatives.
-pub const SET_VALUES: Allowed = &[Instantiated, InitializationMode, StepComplete];
+/// Setting values and input derivatives (once initialized: inputs only).
+pub const SET_VALUES: Allowed = &[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+];
 /// Getting values.
 pub const GET_VALUES: Allowed = &[
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
 ];
 /// Terminating.
-pub const TERMINATE: Allowed = &[StepComplete, StepFailed];
+pub const TERMINATE: Allowed = &[StepComplete, StepFailed, EventMode, ContinuousTimeMode];
+/// Model Exchange: setting the time, entering event mode.
+pub const ME_TIME: Allowed = &[EventMode, ContinuousTimeMode];
+/// Model Exchange: setting the states, completing an integrator step.
+pub const ME_CONTINUOUS: Allowed = &[ContinuousTimeMode];
+/// Model Exchange: the event iteration and leaving it.
+pub const ME_EVENT: Allowed = &[EventMode];
+/// Model Exchange: the derivatives.
+pub const ME_DERIVATIVES: Allowed = &[EventMode, ContinuousTimeMode, Terminated, Error];
+/// Model Exchange: the states and the event indicators (in initialization mode: those of
+/// the initial state).
+pub const ME_STATES: Allowed = &[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+];
+/// Model Exchange: the nominals (from the parameters, so also before initialization).
+pub const ME_NOMINALS: Allowed = &[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+];
 /// The status queries of Co-Simulation.
 pub const STATUS: Allowed = &[StepComplete, StepFailed, Terminated];
 

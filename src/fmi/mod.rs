@@ -1,8 +1,8 @@
 //! The FMI core every interface version shares: the variable table generated from
 //! `modelDescription/variables.toml` and the glue to the model, the instance (`Host` +
 //! `Run`), the state machine and its masks named by role, logging, the cache of the
-//! current state's values, the life of a run (setup, initialization, steps) and the
-//! FMU-state envelope. No `extern "C"` and no interface types: `crate::fmi2` (and the
+//! current state's values, the life of a run (setup, initialization, steps; Model
+//! Exchange: states, derivatives, indicators, event iteration) and the FMU-state envelope. No `extern "C"` and no interface types: `crate::fmi2` (and the
 //! interfaces to come) translate their arguments, check what is theirs, and call this.
 
 mod access;
@@ -12,6 +12,7 @@ mod fmu_state;
 mod guard;
 mod instance;
 mod machine;
+mod model_exchange;
 pub mod table;
 pub mod values;
 
@@ -22,6 +23,7 @@ pub use fmu_state::{deserialize, serialize};
 pub use guard::{answer, catch, refuse, slice, slice_mut, with_instance};
 pub use instance::{start_setup, Host, Instance, Logger, Run};
 pub use machine::*;
+pub use model_exchange::{DiscreteUpdate, Me, N_INDICATORS};
 pub use table::Family;
 
 #[cfg(test)]

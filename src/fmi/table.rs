@@ -12,6 +12,8 @@ pub enum Causality {
     Output,
     Parameter,
     CalculatedParameter,
+    /// A Model Exchange state or state derivative.
+    Local,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -94,7 +96,8 @@ impl Family {
             Kind::RealInput(_)
             | Kind::RealOutput(_)
             | Kind::RealParameter(_)
-            | Kind::RealCalculated(_) => Family::Real,
+            | Kind::RealCalculated(_)
+            | Kind::RealLocal(_) => Family::Real,
             Kind::IntegerOutput(_) | Kind::IntegerParameter(_) | Kind::EnumerationParameter(_) => {
                 Family::Integer
             }
@@ -116,7 +119,7 @@ impl Family {
 pub fn type_name(kind: Kind) -> &'static str {
     match kind {
         Kind::RealInput(_) | Kind::RealOutput(_) | Kind::RealParameter(_) => "Real",
-        Kind::RealCalculated(_) => "Real",
+        Kind::RealCalculated(_) | Kind::RealLocal(_) => "Real",
         Kind::IntegerOutput(_) | Kind::IntegerParameter(_) => "Integer",
         Kind::EnumerationParameter(_) => "Enumeration",
         Kind::BooleanParameter(_) => "Boolean",

@@ -7,9 +7,9 @@
 use super::cache::Cache;
 use super::table::{
     BooleanParameter, EnumerationParameter, IntegerOutput, IntegerParameter, RealCalculated,
-    RealInput, RealOutput, RealParameter,
+    RealInput, RealLocal, RealOutput, RealParameter,
 };
-use crate::model::{Geometry, Outputs, Params, Torques};
+use crate::model::{Geometry, Outputs, Params, Torques, N_STATES};
 use crate::simulation::SolverOptions;
 
 /// What the parameters and options of one instance are set to (before and after the
@@ -104,6 +104,63 @@ pub fn integer_output(o: &Outputs, var: IntegerOutput) -> i32 {
     match var {
         IntegerOutput::MeshLeftContact => o.mesh[0].contact,
         IntegerOutput::MeshRightContact => o.mesh[1].contact,
+    }
+}
+
+/// A Model Exchange state (docs/model.md section 1 order: the 12 coordinates, then their
+/// rates) or its derivative, from the states `x` and their derivatives `dx`.
+#[inline(always)]
+pub fn local(x: &[f64; N_STATES], dx: &[f64; N_STATES], var: RealLocal) -> f64 {
+    use RealLocal::*;
+    match var {
+        StatePinionLeftY => x[0],
+        StatePinionLeftZ => x[1],
+        StatePinionLeftTh => x[2],
+        StatePinionRightY => x[3],
+        StatePinionRightZ => x[4],
+        StatePinionRightTh => x[5],
+        StateGearLeftY => x[6],
+        StateGearLeftZ => x[7],
+        StateGearLeftTh => x[8],
+        StateGearRightY => x[9],
+        StateGearRightZ => x[10],
+        StateGearRightTh => x[11],
+        StatePinionLeftYDot => x[12],
+        StatePinionLeftZDot => x[13],
+        StatePinionLeftThDot => x[14],
+        StatePinionRightYDot => x[15],
+        StatePinionRightZDot => x[16],
+        StatePinionRightThDot => x[17],
+        StateGearLeftYDot => x[18],
+        StateGearLeftZDot => x[19],
+        StateGearLeftThDot => x[20],
+        StateGearRightYDot => x[21],
+        StateGearRightZDot => x[22],
+        StateGearRightThDot => x[23],
+        DerStatePinionLeftY => dx[0],
+        DerStatePinionLeftZ => dx[1],
+        DerStatePinionLeftTh => dx[2],
+        DerStatePinionRightY => dx[3],
+        DerStatePinionRightZ => dx[4],
+        DerStatePinionRightTh => dx[5],
+        DerStateGearLeftY => dx[6],
+        DerStateGearLeftZ => dx[7],
+        DerStateGearLeftTh => dx[8],
+        DerStateGearRightY => dx[9],
+        DerStateGearRightZ => dx[10],
+        DerStateGearRightTh => dx[11],
+        DerStatePinionLeftYDot => dx[12],
+        DerStatePinionLeftZDot => dx[13],
+        DerStatePinionLeftThDot => dx[14],
+        DerStatePinionRightYDot => dx[15],
+        DerStatePinionRightZDot => dx[16],
+        DerStatePinionRightThDot => dx[17],
+        DerStateGearLeftYDot => dx[18],
+        DerStateGearLeftZDot => dx[19],
+        DerStateGearLeftThDot => dx[20],
+        DerStateGearRightYDot => dx[21],
+        DerStateGearRightZDot => dx[22],
+        DerStateGearRightThDot => dx[23],
     }
 }
 

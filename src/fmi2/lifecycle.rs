@@ -1,7 +1,7 @@
 //! Instantiation, the initialization sequence, termination, reset and logging control.
 
 use super::guard::{with_instance, Logger};
-use crate::fmi::{self, refuse, table, Category, Host, Instance, Status};
+use crate::fmi::{self, refuse, table, Category, Host, Instance, Interface, Status};
 use crate::fmi::{ANY_BUT_FATAL, INIT, SETUP, TERMINATE};
 use fmi::Logger as _;
 use fmi_sys::fmi2::*;
@@ -89,12 +89,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return Err("fmi2Instantiate: instanceName is NULL".to_owned());
         }
         let name = unsafe { CStr::from_ptr(instance_name) }.to_owned();
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return Err(format!(
-                "fmi2Instantiate: {} is a Co-Simulation FMU only (fmuType {fmu_type} asked)",
-                table::MODEL_IDENTIFIER
-            ));
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+            _ => {
+                return Err(format!(
+                    "fmi2Instantiate: fmuType {fmu_type} is neither fmi2ModelExchange (0) nor \
+                     fmi2CoSimulation (1)"
+                ))
+            }
+        };
         if fmu_guid.is_null() {
             return Err("fmi2Instantiate: fmuGUID is NULL".to_owned());
         }
@@ -125,9 +129,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
             (Ok(_), Some(dir)) => format!("resources in {}", dir.display()),
             (Ok(_), None) => String::new(),
         };
-        let message = format!("fmi2Instantiate: {note}");
+        let message = format!("fmi2Instantiate ({}): {note}", interface.name());
         host.log(Status::Ok, Category::All, &message);
-        Ok(Box::new(Instance::new(host)))
+        Ok(Box::new(Instance::for_interface(host, interface)))
     });
     match result {
         Ok(Ok(instance)) => Box::into_raw(instance) as fmi2Component,

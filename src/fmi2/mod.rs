@@ -1,11 +1,12 @@
-//! FMI 2.0 Co-Simulation interface: the `extern "C"` functions of the standard. Thin:
+//! FMI 2.0 Co-Simulation and Model Exchange interfaces: the `extern "C"` functions of
+//! the standard. Thin:
 //! each translates its arguments from the C types (NULL pointers, counts, fmi2Boolean,
 //! statuses), checks what is FMI-2-specific, and calls the shared core [`crate::fmi`]
 //! (instance, state machine, values, steps, FMU states, logging). No physics.
 //!
-//! Every function of the FMI 2.0 common and Co-Simulation API, and of Model Exchange
-//! (answered with fmi2Error), is exported; its signature is checked below against the
-//! `fmi2XxxTYPE` of the standard's header (through `fmi-sys`).
+//! Every function of the FMI 2.0 common, Co-Simulation and Model Exchange API is
+//! exported (fmi2GetDirectionalDerivative answers fmi2Error); its signature is checked
+//! below against the `fmi2XxxTYPE` of the standard's header (through `fmi-sys`).
 
 // Every export's safety contract is the FMI 2.0 standard's (valid component and arrays
 // of the stated lengths), and each one checks what it can (NULL, counts, states).
@@ -18,6 +19,7 @@ mod cosim;
 mod fmu_state;
 mod guard;
 mod lifecycle;
+mod model_exchange;
 mod unsupported;
 
 /// The value-reference table (kept at this path for the tests and examples).
@@ -27,6 +29,7 @@ pub use access::*;
 pub use cosim::*;
 pub use fmu_state::*;
 pub use lifecycle::*;
+pub use model_exchange::*;
 pub use unsupported::*;
 
 #[cfg(test)]

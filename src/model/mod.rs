@@ -7,6 +7,7 @@ mod equilibrium;
 mod gear;
 mod geometry;
 pub mod mesh;
+mod noise;
 mod outputs;
 mod params;
 mod rhs;

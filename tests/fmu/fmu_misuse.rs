@@ -463,7 +463,7 @@ fn unsupported_functions_answer_error() {
         assert_eq!(b.fmi2GetDerivatives(c, x.as_mut_ptr(), 24), ERROR);
         assert_eq!(
             one_error(&raw),
-            "fmi2GetDerivatives: Model Exchange only; this FMU is Co-Simulation"
+            "fmi2GetDerivatives: Model Exchange only; this instance is Co-Simulation"
         );
         let vr = raw.vr("pinion.w");
         assert_eq!(

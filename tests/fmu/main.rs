@@ -7,7 +7,9 @@ mod fmu_support;
 
 mod fmu_contact;
 mod fmu_ldd;
+mod fmu_me_misuse;
 mod fmu_misuse;
+mod fmu_model_exchange;
 mod fmu_rigid_body;
 mod fmu_state;
 mod fmu_threads;

@@ -171,14 +171,25 @@ impl Raw {
         CString::new(self.import.model_description().guid.clone()).unwrap()
     }
 
-    /// A raw instance with logging on; NULL if the FMU refused.
+    /// A raw Co-Simulation instance; NULL if the FMU refused.
     pub fn instantiate(&self, name: &str, guid: &CStr, logging_on: bool) -> raw::fmi2Component {
+        self.instantiate_as(name, guid, logging_on, raw::fmi2Type_fmi2CoSimulation)
+    }
+
+    /// A raw instance of `fmu_type` (fmi2ModelExchange or fmi2CoSimulation).
+    pub fn instantiate_as(
+        &self,
+        name: &str,
+        guid: &CStr,
+        logging_on: bool,
+        fmu_type: raw::fmi2Type,
+    ) -> raw::fmi2Component {
         let name = CString::new(name).unwrap();
         let resources = CString::new(self.import.canonical_resource_path_string()).unwrap();
         unsafe {
             self.binding.fmi2Instantiate(
                 name.as_ptr(),
-                raw::fmi2Type_fmi2CoSimulation,
+                fmu_type,
                 guid.as_ptr(),
                 resources.as_ptr(),
                 &*self.callbacks,
