@@ -69,12 +69,13 @@ impl Run {
                 self.cache.fill_inputs(&torques);
             }
             Part::Simulation => {
-                let static_force = self.static_force;
                 let (outputs, x, dx, geometry) = {
                     let now = self.now()?;
                     let geometry = now.model.geometry().clone();
                     (now.outputs(), now.x, now.derivatives(), geometry)
                 };
+                // Set by building the simulation (in `now`).
+                let static_force = self.static_force;
                 self.cache
                     .fill_simulation(&outputs, &x, &dx, &geometry, static_force);
             }

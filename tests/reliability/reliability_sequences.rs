@@ -1,7 +1,8 @@
 //! Property test of the C interface: random call sequences of every exported function
 //! with wrong arguments (NULL pointers, huge counts, unknown value references, NaN and
 //! infinite values, bad step sizes and communication points, altered serialized states,
-//! calls after another instance was freed), through the packaged library. After every
+//! calls after another instance was freed; Model Exchange instances and an importer's
+//! Euler steps through the ME functions), through the packaged library. After every
 //! call: no fmi2Fatal, a status the standard allows in that state, nothing changed by a
 //! refused call, every error logged with its category and the instance's name, finite
 //! outputs from an instance that answered OK (tests/support/reliability/).
@@ -60,6 +61,8 @@ static TOTAL: Mutex<Tally> = Mutex::new(Tally {
     steps_ok: 0,
     instances: 0,
     log_lines: 0,
+    me_steps: 0,
+    me_events: 0,
 });
 
 fn add(total: &mut Tally, t: &Tally) {
@@ -70,6 +73,8 @@ fn add(total: &mut Tally, t: &Tally) {
     total.steps_ok += t.steps_ok;
     total.instances += t.instances;
     total.log_lines += t.log_lines;
+    total.me_steps += t.me_steps;
+    total.me_events += t.me_events;
 }
 
 /// A sequence takes milliseconds; one still running after this has hung (the case then
@@ -129,8 +134,11 @@ fn random_call_sequences_keep_every_property() {
         started.elapsed().as_secs_f64()
     );
     // The harness reached the interesting states: instances were made and stepped (a
-    // completed step in every other sequence on average), and steps were discarded.
+    // completed step in every third sequence on average; Model Exchange integrator steps
+    // in every tenth, some of them asking for an event), and steps were discarded.
     assert!(total.instances >= u64::from(CASES), "{total:?}");
-    assert!(2 * total.steps_ok >= u64::from(CASES), "{total:?}");
+    assert!(3 * total.steps_ok >= u64::from(CASES), "{total:?}");
+    assert!(10 * total.me_steps >= u64::from(CASES), "{total:?}");
+    assert!(total.me_events > 0, "{total:?}");
     assert!(total.discard > 0, "{total:?}");
 }

@@ -2,7 +2,7 @@
 //! of it and how its books follow.
 
 use super::model::*;
-use super::ops::{Call, StateSource, Type, Values, INTEGERS};
+use super::ops::{Call, MeOp, StateSource, Type, Values, INTEGERS};
 use super::sequence::{Runner, Violation, STEP_BUDGET};
 use fmi_sys::fmi2 as h;
 use std::ffi::CString;
@@ -30,6 +30,10 @@ impl Runner<'_> {
                 self.call(&Call::EnterInitialization(*t))?;
                 return self.call(&Call::ExitInitialization(*t));
             }
+            Call::ModelExchange {
+                target,
+                op: MeOp::Advance { h, fault },
+            } => return self.advance(*target, *h, *fault),
             Call::Platform => {
                 let platform =
                     unsafe { std::ffi::CStr::from_ptr((f.fmi2GetTypesPlatform.unwrap())()) };
@@ -141,7 +145,8 @@ impl Runner<'_> {
         let end = name_c.len() - 1;
         name_c[..end].fill(b'x');
         let log = self.host.take();
-        let valid = !null_name && fmu_type == 1 && guid <= 13 && callbacks != 7;
+        // fmuType 0 is Model Exchange, 1 Co-Simulation: the FMU offers both.
+        let valid = !null_name && fmu_type <= 1 && guid <= 13 && callbacks != 7;
         if created.is_null() == valid {
             return Err(format!("fmi2Instantiate returned {created:?}; log {log:?}"));
         }
@@ -166,6 +171,7 @@ impl Runner<'_> {
             logger: callbacks != 6,
             time: 0.0,
             bounded: false,
+            me: fmu_type == 0,
         });
         self.bound_steps(Some(slot))
     }
@@ -181,6 +187,52 @@ impl Runner<'_> {
         }
         self.instance(target).bounded = true;
         Ok(())
+    }
+
+    /// The phase of an instance, read from the refusal of a step with a NaN size (Model
+    /// Exchange: of fmi2NewDiscreteStates with a NULL eventInfo): the FMU names the state
+    /// it refuses in, or, in stepComplete (eventMode), the argument.
+    pub fn probe_phase(&mut self, target: Option<usize>) -> Result<Phase, Violation> {
+        let c = self.component(target);
+        let f = self.fmu;
+        let errors = [c"logStatusError".as_ptr()];
+        let was_on = self.instance(target).categories[0];
+        let me = self.instance(target).me;
+        let status = unsafe {
+            (f.fmi2SetDebugLogging.unwrap())(c, 1, 1, errors.as_ptr());
+            if me {
+                (f.fmi2NewDiscreteStates.unwrap())(c, null_mut())
+            } else {
+                (f.fmi2DoStep.unwrap())(c, 0.0, f64::NAN, 1)
+            }
+        };
+        if !was_on {
+            unsafe { (f.fmi2SetDebugLogging.unwrap())(c, 0, 1, errors.as_ptr()) };
+        }
+        let log = self.host.take();
+        let names = [
+            ("instantiated", Phase::Instantiated),
+            ("initializationMode", Phase::InitializationMode),
+            ("stepFailed", Phase::StepFailed),
+            ("continuousTimeMode", Phase::ContinuousTimeMode),
+            ("terminated", Phase::Terminated),
+            ("error", Phase::Error),
+        ];
+        let message = log
+            .iter()
+            .find(|l| l.status == ERROR)
+            .map(|l| l.message.clone());
+        match message {
+            _ if status != ERROR => Err(format!("probe step answered {status}")),
+            Some(m) if m.contains("communicationStepSize") => Ok(Phase::StepComplete),
+            Some(m) if m.contains("fmi2EventInfo is NULL") => Ok(Phase::EventMode),
+            Some(m) => names
+                .iter()
+                .find(|(n, _)| m.ends_with(&format!("not allowed in state {n}")))
+                .map(|(_, p)| *p)
+                .ok_or(format!("probe refusal {m:?} names no state")),
+            None => Err(format!("probe refusal not logged: {log:?}")),
+        }
     }
 }
 
@@ -203,22 +255,25 @@ pub fn target_of(call: &Call) -> Option<usize> {
         | Unsupported { target, .. } => *target,
         EnterInitialization(t) | ExitInitialization(t) | Terminate(t) | Reset(t) | Free(t) => *t,
         Start(t) => *t,
+        ModelExchange { target, .. } => *target,
         Instantiate { .. } | Platform => None,
     }
 }
 
-/// The bytes a Deserialize call hands the FMU, and whether they are a state as saved.
-pub fn state_bytes(runner: &Runner, source: &StateSource) -> (Vec<u8>, bool, Phase, f64) {
+/// The bytes a Deserialize call hands the FMU, whether they are a state as saved, and
+/// the phase, time and interface (Model Exchange) it was saved in.
+pub fn state_bytes(runner: &Runner, source: &StateSource) -> (Vec<u8>, bool, Phase, f64, bool) {
     let buffer = |b: usize| runner.buffers[b].clone();
+    let altered = |bytes: Vec<u8>| (bytes, false, Phase::Error, f64::NAN, false);
     match source {
         StateSource::Buffer(b) => match buffer(*b) {
-            Some((bytes, phase, time)) => (bytes, true, phase, time),
-            None => (Vec::new(), false, Phase::Error, f64::NAN),
+            Some((bytes, phase, time, me)) => (bytes, true, phase, time, me),
+            None => altered(Vec::new()),
         },
         StateSource::Truncated { buffer: b, keep } => {
             let mut bytes = buffer(*b).map(|x| x.0).unwrap_or_default();
             bytes.truncate(*keep);
-            (bytes, false, Phase::Error, f64::NAN)
+            altered(bytes)
         }
         StateSource::Flipped { buffer: b, at, xor } => {
             let mut bytes = buffer(*b).map(|x| x.0).unwrap_or_default();
@@ -226,9 +281,9 @@ pub fn state_bytes(runner: &Runner, source: &StateSource) -> (Vec<u8>, bool, Pha
                 let at = at % bytes.len();
                 bytes[at] ^= xor;
             }
-            (bytes, false, Phase::Error, f64::NAN)
+            altered(bytes)
         }
-        StateSource::Bytes(bytes) => (bytes.clone(), false, Phase::Error, f64::NAN),
+        StateSource::Bytes(bytes) => altered(bytes.clone()),
     }
 }
 

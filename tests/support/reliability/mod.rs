@@ -7,6 +7,7 @@ pub mod exports;
 pub mod host;
 #[path = "../logger.rs"]
 pub mod logger;
+pub mod me_calls;
 pub mod model;
 pub mod ops;
 pub mod perform;

@@ -1,6 +1,7 @@
-//! What the harness expects of the FMU: the FMI 2.0 Co-Simulation states, the states in
-//! which the standard allows each function (FMI 2.0.4, section 4.2.4), and what an
-//! instance is in the harness's books.
+//! What the harness expects of the FMU: the FMI 2.0 Co-Simulation and Model Exchange
+//! states, the states in which the standard allows each function (FMI 2.0.4, sections
+//! 3.2.3 and 4.2.4), the functions of one interface only, and what an instance is in the
+//! harness's books.
 
 use fmi_sys::fmi2 as h;
 
@@ -10,6 +11,8 @@ pub enum Phase {
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
 }
@@ -19,8 +22,27 @@ use Phase::*;
 impl Phase {
     /// A simulation exists (after fmi2ExitInitializationMode).
     pub fn initialized(self) -> bool {
-        matches!(self, StepComplete | StepFailed | Terminated)
+        matches!(
+            self,
+            StepComplete | StepFailed | EventMode | ContinuousTimeMode | Terminated
+        )
     }
+}
+
+/// Functions of one interface only (FMI 2.0 names as the harness checks them): a call on
+/// an instance of the other interface is refused in every state.
+const CO_SIMULATION_ONLY: [&str; 3] = [
+    "fmi2DoStep",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetXxxStatus",
+];
+
+/// Whether `function` belongs to the other interface than the instance's.
+pub fn foreign(function: &str, model_exchange: bool) -> bool {
+    let me_only = function.starts_with("fmi2ME ");
+    let cs_only = CO_SIMULATION_ONLY.contains(&function)
+        || function.starts_with("fmi2Get") && function.ends_with("Status");
+    (me_only && !model_exchange) || (cs_only && model_exchange)
 }
 
 pub const ALL: &[Phase] = &[
@@ -28,6 +50,8 @@ pub const ALL: &[Phase] = &[
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
 ];
@@ -38,11 +62,39 @@ pub const GETTABLE: &[Phase] = &[
     InitializationMode,
     StepComplete,
     StepFailed,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
 ];
-pub const SETTABLE: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
-pub const TERMINABLE: &[Phase] = &[StepComplete, StepFailed];
+pub const SETTABLE: &[Phase] = &[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+];
+pub const TERMINABLE: &[Phase] = &[StepComplete, StepFailed, EventMode, ContinuousTimeMode];
+/// Model Exchange (FMI 2.0.4 section 3.2.3).
+pub const ME_TIME: &[Phase] = &[EventMode, ContinuousTimeMode];
+pub const ME_CONTINUOUS: &[Phase] = &[ContinuousTimeMode];
+pub const ME_EVENT: &[Phase] = &[EventMode];
+pub const ME_DERIVATIVES: &[Phase] = &[EventMode, ContinuousTimeMode, Terminated, Error];
+pub const ME_STATES: &[Phase] = &[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+];
+pub const ME_NOMINALS: &[Phase] = &[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+];
 pub const QUERYABLE: &[Phase] = &[StepComplete, StepFailed, Terminated];
 
 pub const OK: h::fmi2Status = h::fmi2Status_fmi2OK;
@@ -65,6 +117,8 @@ pub struct Instance {
     pub time: f64,
     /// Whether every fmi2DoStep of this instance has a bounded number of solver steps.
     pub bounded: bool,
+    /// Instantiated for Model Exchange (fmuType 0).
+    pub me: bool,
 }
 
 /// An FMU state the harness holds, with what it was taken from.
@@ -74,11 +128,14 @@ pub struct Saved {
     pub time: f64,
     /// Made by the FMU from an instance the harness knows (not from altered bytes).
     pub trusted: bool,
+    /// Taken from a Model Exchange instance.
+    pub me: bool,
 }
 
-/// The documented rule of fmi2SetFMUstate: the phase after it, or None where it refuses.
-pub fn phase_after_restore(current: Phase, saved: Phase) -> Option<Phase> {
-    if current != Error && current.initialized() != saved.initialized() {
+/// The documented rule of fmi2SetFMUstate: the phase after it, or None where it refuses
+/// (`same_interface`: saved by an instance of the same interface).
+pub fn phase_after_restore(current: Phase, saved: Phase, same_interface: bool) -> Option<Phase> {
+    if !same_interface || (current != Error && current.initialized() != saved.initialized()) {
         return None;
     }
     Some(

@@ -54,6 +54,8 @@ pub const INTEGERS: [i32; 12] = [0, 1, 2, 3, -1, 5, 6, 23, 100, 5000, i32::MAX, 
 pub const UNKNOWN_VRS: [u32; 8] = [0, 3, 99, 188, 999, 1036, 2008, u32::MAX];
 pub const COUNTS_WITHOUT_ARRAY: [usize; 4] = [usize::MAX, 1 << 40, 7, 1];
 
+pub use super::me_calls::MeOp;
+
 /// An instance slot, or NULL.
 pub type Target = Option<usize>;
 
@@ -169,6 +171,11 @@ pub enum Call {
         target: Target,
         which: u8,
     },
+    /// A Model Exchange function, or an importer's explicit Euler step through them.
+    ModelExchange {
+        target: Target,
+        op: MeOp,
+    },
     Platform,
 }
 
@@ -193,7 +200,7 @@ impl<'a> Bytes<'a> {
             None => 0,
         }
     }
-    fn pick<T: Copy>(&mut self, from: &[T]) -> T {
+    pub fn pick<T: Copy>(&mut self, from: &[T]) -> T {
         from[self.u8() as usize % from.len()]
     }
     fn flag(&mut self) -> bool {
@@ -263,7 +270,7 @@ impl<'a> Bytes<'a> {
             0 | 1 | 22 => Call::Instantiate {
                 slot: self.u8() as usize % SLOTS,
                 null_name: self.u8() % 32 == 31,
-                fmu_type: self.pick(&[1, 1, 1, 1, 1, 1, 1, 0, 2, u32::MAX]),
+                fmu_type: self.pick(&[1, 1, 1, 1, 1, 0, 0, 0, 2, u32::MAX]),
                 guid: self.u8() % 16,
                 resource: self.u8() % 4,
                 callbacks: self.u8() % 8,
@@ -326,7 +333,11 @@ impl<'a> Bytes<'a> {
                 source: self.state_source(),
                 slot: self.u8() as usize % STATE_SLOTS,
             },
-            20 | 21 | 26..=30 => Call::DoStep {
+            28..=30 => Call::ModelExchange {
+                target: self.target(),
+                op: MeOp::decode(self),
+            },
+            20 | 21 | 26 | 27 => Call::DoStep {
                 target: self.target(),
                 time_offset: self.u8(),
                 h: self.pick(&STEP_SIZES),

@@ -129,7 +129,11 @@ impl Runner<'_> {
                 let e = expect(INITIALIZATION, ANY);
                 let in_phase = phase == Some(Phase::InitializationMode);
                 if self.check(target, "fmi2ExitInitializationMode", e, status, None)? {
-                    self.instance(target).phase = Phase::StepComplete;
+                    let me = self.instance(target).me;
+                    self.instance(target).phase = match me {
+                        true => Phase::EventMode,
+                        false => Phase::StepComplete,
+                    };
                     self.check_outputs(target)?;
                 } else if in_phase && status == ERROR {
                     self.instance(target).phase = Phase::Error;
@@ -262,6 +266,7 @@ impl Runner<'_> {
             Call::DoStep { time_offset, h, .. } => {
                 return self.do_step(target, c, *time_offset, *h)
             }
+            Call::ModelExchange { op, .. } => return self.perform_me(op, c, target),
             _ => return self.perform_state_call(call, c, target, phase),
         })
     }

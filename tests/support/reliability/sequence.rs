@@ -26,6 +26,9 @@ pub struct Tally {
     pub steps_ok: u64,
     pub instances: u64,
     pub log_lines: u64,
+    /// Model Exchange: integrator steps completed, and events the FMU asked for there.
+    pub me_steps: u64,
+    pub me_events: u64,
 }
 
 pub struct Runner<'a> {
@@ -38,9 +41,12 @@ pub struct Runner<'a> {
     pub host: Box<Host>,
     pub instances: [Option<Instance>; SLOTS],
     pub states: [Option<Saved>; STATE_SLOTS],
-    pub buffers: [Option<(Vec<u8>, Phase, f64)>; BUFFER_SLOTS],
+    /// Serialized states: bytes, phase, time, and whether a Model Exchange instance made them.
+    pub buffers: [Option<(Vec<u8>, Phase, f64, bool)>; BUFFER_SLOTS],
     pub tally: Tally,
     pub serial: u64,
+    /// The last fmi2CompletedIntegratorStep asked for event mode.
+    pub me_event: bool,
 }
 
 /// A broken property: which call, and what went wrong.
@@ -73,6 +79,7 @@ impl<'a> Runner<'a> {
             buffers: Default::default(),
             tally: Tally::default(),
             serial: 0,
+            me_event: false,
         }
     }
 
@@ -130,7 +137,9 @@ impl<'a> Runner<'a> {
             }
             return Ok(false);
         };
-        let in_phase = expect.allowed.contains(&instance.phase);
+        // A function of the other interface is refused in every state (docs/fmi.md).
+        let foreign = foreign(function, instance.me);
+        let in_phase = !foreign && expect.allowed.contains(&instance.phase);
         let statuses: &[h::fmi2Status] = if in_phase { expect.statuses } else { &[ERROR] };
         if !statuses.contains(&status) {
             return Err(format!(
@@ -167,8 +176,14 @@ impl<'a> Runner<'a> {
             ));
         }
         if status == ERROR && !in_phase {
-            let named = |m: &str| m.starts_with(function) && m.contains(": not allowed in state ");
-            if told(0) && !log.iter().any(|l| named(&l.message)) {
+            let named = |m: &str| {
+                let function = function.strip_prefix("fmi2ME ").unwrap_or(function);
+                m.starts_with(function)
+                    && (m.contains(": not allowed in state ")
+                        || (foreign && m.contains(" only; this instance is ")))
+            };
+            let generic = function == "fmi2GetXxxStatus";
+            if told(0) && !generic && !log.iter().any(|l| named(&l.message)) {
                 return Err(format!("{function}: refusal not named: {log:?}"));
             }
         }

@@ -2,7 +2,7 @@
 
 use super::calls::{arrays, state_bytes};
 use super::model::*;
-use super::ops::{Call, Values};
+use super::ops::{Call, MeOp, Values};
 use super::perform::Performed;
 use super::sequence::{Expect, Runner, Violation, STEP_BUDGET};
 use fmi_sys::fmi2 as h;
@@ -51,11 +51,13 @@ impl Runner<'_> {
                 if self.check(target, "fmi2GetFMUstate", e, status, None)? {
                     let phase = phase.expect("taken on an instance");
                     let trusted = self.instance(target).bounded;
+                    let me = self.instance(target).me;
                     self.states[*slot] = Some(Saved {
                         pointer,
                         phase,
                         time,
                         trusted,
+                        me,
                     });
                 }
                 ("fmi2GetFMUstate", status, false)
@@ -64,11 +66,15 @@ impl Runner<'_> {
                 let saved = self.states[*slot]
                     .as_ref()
                     .map(|s| (s.pointer, s.phase, s.time, s.trusted));
+                let saved_me = self.states[*slot].as_ref().is_some_and(|s| s.me);
+                let me = target
+                    .and_then(|s| self.instances[s].as_ref())
+                    .is_some_and(|i| i.me);
                 let pointer = saved.map_or(null_mut(), |s| s.0);
                 let status = unsafe { (f.fmi2SetFMUstate.unwrap())(c, pointer) };
                 let rule = phase
                     .zip(saved)
-                    .and_then(|(now, s)| phase_after_restore(now, s.1));
+                    .and_then(|(now, s)| phase_after_restore(now, s.1, saved_me == me));
                 let statuses = match saved {
                     None => ONLY_ERROR,
                     Some((_, _, _, true)) => only(rule.is_some()),
@@ -134,6 +140,7 @@ impl Runner<'_> {
                 let saved = self.states[*slot]
                     .as_ref()
                     .map(|s| (s.pointer, s.phase, s.time, s.trusted));
+                let saved_me = self.states[*slot].as_ref().is_some_and(|s| s.me);
                 let pointer = saved.map_or(null_mut(), |s| s.0);
                 let mut needed = 0usize;
                 if !pointer.is_null() {
@@ -155,12 +162,12 @@ impl Runner<'_> {
                 )? {
                     let (_, phase, time, trusted) = saved.expect("a state was serialized");
                     bytes.truncate(needed);
-                    self.buffers[*buffer] = trusted.then_some((bytes, phase, time));
+                    self.buffers[*buffer] = trusted.then_some((bytes, phase, time, saved_me));
                 }
                 ("fmi2SerializeFMUstate", status, false)
             }
             Call::Deserialize { source, slot, .. } => {
-                let (bytes, exact, saved_phase, saved_time) = state_bytes(self, source);
+                let (bytes, exact, saved_phase, saved_time, saved_me) = state_bytes(self, source);
                 let mut pointer = self.states[*slot]
                     .as_ref()
                     .map_or(null_mut(), |s| s.pointer);
@@ -192,6 +199,7 @@ impl Runner<'_> {
                         phase,
                         time: saved_time,
                         trusted: exact,
+                        me: saved_me,
                     });
                 }
                 ("fmi2DeSerializeFMUstate", status, false)
@@ -272,6 +280,17 @@ impl Runner<'_> {
                 }
                 ("fmi2GetXxxStatus", status, false)
             }
+            Call::Unsupported { which, .. }
+                if self.me_target(target) && (3..=5).contains(which) =>
+            {
+                // Supported in Model Exchange: made as the importer makes them.
+                let op = [
+                    MeOp::EnterEventMode,
+                    MeOp::NewDiscreteStates { null: false },
+                    MeOp::EnterContinuousTimeMode,
+                ][usize::from(*which - 3)];
+                return self.perform_me(&op, c, target);
+            }
             Call::Unsupported { which, .. } => {
                 let status = self.unsupported(c, *which);
                 self.check(target, "unsupported", expect(ALL, ONLY_ERROR), status, None)?;
@@ -317,48 +336,12 @@ impl Runner<'_> {
         unsafe { (self.fmu.fmi2GetInteger.unwrap())(c, &self.max_steps_vr, 1, &mut max_steps) };
         self.host.take();
         self.instance(target).bounded = (1..=STEP_BUDGET).contains(&max_steps);
-        if phase.initialized() {
+        // Altered bytes may hold any finite Model Exchange states; their outputs need not
+        // be finite.
+        if phase.initialized() && !self.instance(target).me {
             self.check_outputs(target)?;
         }
         Ok(())
-    }
-
-    /// The phase of an instance, read from the refusal of a step with a NaN size: the
-    /// FMU names the state it refuses in, or, in stepComplete, the step size.
-    fn probe_phase(&mut self, target: Option<usize>) -> Result<Phase, Violation> {
-        let c = self.component(target);
-        let f = self.fmu;
-        let errors = [c"logStatusError".as_ptr()];
-        let was_on = self.instance(target).categories[0];
-        let status = unsafe {
-            (f.fmi2SetDebugLogging.unwrap())(c, 1, 1, errors.as_ptr());
-            (f.fmi2DoStep.unwrap())(c, 0.0, f64::NAN, 1)
-        };
-        if !was_on {
-            unsafe { (f.fmi2SetDebugLogging.unwrap())(c, 0, 1, errors.as_ptr()) };
-        }
-        let log = self.host.take();
-        let names = [
-            ("instantiated", Phase::Instantiated),
-            ("initializationMode", Phase::InitializationMode),
-            ("stepFailed", Phase::StepFailed),
-            ("terminated", Phase::Terminated),
-            ("error", Phase::Error),
-        ];
-        let message = log
-            .iter()
-            .find(|l| l.status == ERROR)
-            .map(|l| l.message.clone());
-        match message {
-            _ if status != ERROR => Err(format!("probe step answered {status}")),
-            Some(m) if m.contains("communicationStepSize") => Ok(Phase::StepComplete),
-            Some(m) => names
-                .iter()
-                .find(|(n, _)| m.ends_with(&format!("not allowed in state {n}")))
-                .map(|(_, p)| *p)
-                .ok_or(format!("probe refusal {m:?} names no state")),
-            None => Err(format!("probe refusal not logged: {log:?}")),
-        }
     }
 
     fn unsupported(&self, c: h::fmi2Component, which: u8) -> h::fmi2Status {
