@@ -257,7 +257,7 @@ impl<'a> Bytes<'a> {
                 let n = self.u8() as usize % 96;
                 let mut bytes: Vec<u8> = (0..n).map(|_| self.u8()).collect();
                 if self.flag() {
-                    bytes.splice(0..0, *b"DHGFMU2S\x01\0\0\0");
+                    bytes.splice(0..0, *b"DHGFMU2S\x02\0\0\0");
                 }
                 StateSource::Bytes(bytes)
             }
