@@ -145,7 +145,7 @@ pub fn glue(spec: &Spec) -> Result<String, String> {
     Ok(s)
 }
 
-/// `fill_parameters`, `fill_inputs`, `fill_simulation`: one statement per variable with
+/// `fill_parameters`, `fill_inputs`, `fill_simulation`, `fill_locals`: one statement per variable with
 /// its variant and slot as constants, so each compiles to a load and a store.
 fn fill(spec: &Spec, w: &mut String) -> Result<(), String> {
     let mut parts = [
@@ -153,7 +153,12 @@ fn fill(spec: &Spec, w: &mut String) -> Result<(), String> {
         ("fill_inputs", "t: &Torques", String::new()),
         (
             "fill_simulation",
-            "o: &Outputs, x: &[f64; N_STATES], dx: &[f64; N_STATES], g: &Geometry, static_force: f64",
+            "o: &Outputs, g: &Geometry, static_force: f64",
+            String::new(),
+        ),
+        (
+            "fill_locals",
+            "x: &[f64; N_STATES], dx: &[f64; N_STATES]",
             String::new(),
         ),
     ];
@@ -181,7 +186,7 @@ fn fill(spec: &Spec, w: &mut String) -> Result<(), String> {
                 2,
                 format!("c.integer[{slot}] = integer_output(o, {variant})"),
             ),
-            "RealLocal" => (2, format!("c.real[{slot}] = local(x, dx, {variant})")),
+            "RealLocal" => (3, format!("c.real[{slot}] = local(x, dx, {variant})")),
             "RealCalculated" => (
                 2,
                 format!("c.real[{slot}] = calculated(g, static_force, {variant})"),

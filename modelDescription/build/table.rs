@@ -105,7 +105,8 @@ pub fn rust_table(spec: &Spec, guid: &str) -> Result<String, String> {
         let part = match v.causality {
             Causality::Input => "Inputs",
             Causality::Parameter => "Parameters",
-            Causality::Output | Causality::CalculatedParameter | Causality::Local => "Simulation",
+            Causality::Output | Causality::CalculatedParameter => "Simulation",
+            Causality::Local => "Locals",
         };
         access[v.vr as usize] = format!(
             "Some(Access {{ index: {i}, slot: {}, family: Family::{}, part: Part::{part} }})",

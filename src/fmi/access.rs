@@ -69,15 +69,21 @@ impl Run {
                 self.cache.fill_inputs(&torques);
             }
             Part::Simulation => {
-                let (outputs, x, dx, geometry) = {
+                let (outputs, geometry) = {
                     let now = self.now()?;
-                    let geometry = now.model.geometry().clone();
-                    (now.outputs(), now.x, now.derivatives(), geometry)
+                    (now.outputs(), *now.model.geometry())
                 };
                 // Set by building the simulation (in `now`).
                 let static_force = self.static_force;
                 self.cache
-                    .fill_simulation(&outputs, &x, &dx, &geometry, static_force);
+                    .fill_simulation(&outputs, &geometry, static_force);
+            }
+            Part::Locals => {
+                let (x, dx) = {
+                    let now = self.now()?;
+                    (now.x, now.derivatives())
+                };
+                self.cache.fill_locals(&x, &dx);
             }
         }
         Ok(())

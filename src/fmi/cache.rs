@@ -2,10 +2,11 @@
 //! the first read after a change (the outputs with one evaluation of the model), then
 //! every read of any number of variables copies from here.
 //!
-//! Three parts, filled and forgotten separately: the parameters (change only when one is
-//! set), the inputs (change with a set, a step or derivatives) and what needs the
+//! Four parts, filled and forgotten separately: the parameters (change only when one is
+//! set), the inputs (change with a set, a step or derivatives), what needs the
 //! simulation: outputs and calculated parameters (change with every step, and a failing
-//! simulation build must not hide the parameters).
+//! simulation build must not hide the parameters), and the Model Exchange states and
+//! their derivatives (a right-hand side evaluation no output read should pay for).
 
 use super::table::{Part, N_BOOLEAN, N_INTEGER, N_REAL};
 use super::values;
@@ -14,7 +15,7 @@ use crate::model::{Geometry, Outputs, Torques, N_STATES};
 #[derive(Clone)]
 pub struct Cache {
     /// Filled parts, indexed by `Part`.
-    filled: [bool; 3],
+    filled: [bool; 4],
     pub real: [f64; N_REAL],
     pub integer: [i32; N_INTEGER],
     pub boolean: [bool; N_BOOLEAN],
@@ -24,7 +25,7 @@ impl Default for Cache {
     /// Nothing computed yet.
     fn default() -> Cache {
         Cache {
-            filled: [false; 3],
+            filled: [false; 4],
             real: [0.0; N_REAL],
             integer: [0; N_INTEGER],
             boolean: [false; N_BOOLEAN],
@@ -41,6 +42,7 @@ impl Cache {
     pub fn forget_simulation(&mut self) {
         self.filled[Part::Inputs as usize] = false;
         self.filled[Part::Simulation as usize] = false;
+        self.filled[Part::Locals as usize] = false;
     }
 
     pub fn fill_parameters(&mut self, setup: &values::Setup) {
@@ -53,17 +55,15 @@ impl Cache {
         self.filled[Part::Inputs as usize] = true;
     }
 
-    /// The outputs, the states `x` and their derivatives `dx` now; `static_force`: F_st at
-    /// the motor torque of the initialization.
-    pub fn fill_simulation(
-        &mut self,
-        outputs: &Outputs,
-        x: &[f64; N_STATES],
-        dx: &[f64; N_STATES],
-        geometry: &Geometry,
-        static_force: f64,
-    ) {
-        values::fill_simulation(self, outputs, x, dx, geometry, static_force);
+    /// The outputs now; `static_force`: F_st at the motor torque of the initialization.
+    pub fn fill_simulation(&mut self, outputs: &Outputs, geometry: &Geometry, static_force: f64) {
+        values::fill_simulation(self, outputs, geometry, static_force);
         self.filled[Part::Simulation as usize] = true;
+    }
+
+    /// The states `x` and their derivatives `dx` now.
+    pub fn fill_locals(&mut self, x: &[f64; N_STATES], dx: &[f64; N_STATES]) {
+        values::fill_locals(self, x, dx);
+        self.filled[Part::Locals as usize] = true;
     }
 }

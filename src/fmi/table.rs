@@ -57,6 +57,9 @@ pub enum Part {
     Parameters = 0,
     Inputs = 1,
     Simulation = 2,
+    /// The Model Exchange states and their derivatives (a right-hand side evaluation,
+    /// made only when one of them is read).
+    Locals = 3,
 }
 
 /// How a value reference is reached: its row in VARIABLES, its family, and the slot of

@@ -281,3 +281,42 @@ fn fmu_state_round_trips_in_model_exchange() {
         }
     }
 }
+
+/// The locals `state.*` and `der(state.*)` are the continuous states and derivatives (ME),
+/// and in Co-Simulation the solver's state: the coordinates equal their outputs.
+#[test]
+fn state_variables_are_the_continuous_states_and_derivatives() {
+    let raw = Raw::new();
+    let b = &raw.binding;
+    let c = continuous(&raw, &[], &[]);
+    let (mut x, mut dx) = ([0.0; NX], [0.0; NX]);
+    let states: Vec<u32> = (300..324).collect();
+    let derivatives: Vec<u32> = (400..424).collect();
+    let (mut xs, mut dxs) = ([f64::NAN; NX], [f64::NAN; NX]);
+    unsafe {
+        assert_eq!(b.fmi2GetContinuousStates(c, x.as_mut_ptr(), NX), OK);
+        x[13] += 0.25; // a velocity: the derivative of coordinate 1 follows
+        assert_eq!(b.fmi2SetContinuousStates(c, x.as_ptr(), NX), OK);
+        assert_eq!(b.fmi2GetDerivatives(c, dx.as_mut_ptr(), NX), OK);
+        assert_eq!(b.fmi2GetReal(c, states.as_ptr(), NX, xs.as_mut_ptr()), OK);
+        assert_eq!(b.fmi2GetReal(c, derivatives.as_ptr(), NX, dxs.as_mut_ptr()), OK);
+    }
+    assert_eq!(xs, x);
+    assert_eq!(dxs, dx);
+    assert_eq!(dx[1], x[13]);
+    let cs = raw.instantiate("cs locals", &raw.guid(), true);
+    let coordinates: Vec<u32> = (140..152).collect();
+    let (mut q, mut q_out) = ([f64::NAN; 12], [f64::NAN; 12]);
+    unsafe {
+        assert_eq!(b.fmi2SetupExperiment(cs, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(b.fmi2EnterInitializationMode(cs), OK);
+        assert_eq!(b.fmi2ExitInitializationMode(cs), OK);
+        assert_eq!(b.fmi2DoStep(cs, 0.0, 1e-4, 1), OK);
+        assert_eq!(b.fmi2GetReal(cs, states.as_ptr(), 12, q.as_mut_ptr()), OK);
+        assert_eq!(b.fmi2GetReal(cs, coordinates.as_ptr(), 12, q_out.as_mut_ptr()), OK);
+        b.fmi2FreeInstance(c);
+        b.fmi2FreeInstance(cs);
+    }
+    assert_eq!(q, q_out);
+    assert!(q.iter().any(|v| *v != 0.0));
+}
