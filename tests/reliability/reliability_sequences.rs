@@ -135,8 +135,8 @@ fn random_call_sequences_keep_every_property() {
     );
     // The harness reached the interesting states: instances were made and stepped (a
     // completed Co-Simulation step in at least every fourth sequence: with the Model
-    // Exchange calls in the mix the measured mean is 0.33 per sequence, sigma 0.015 over
-    // 1000 random sequences, so a bar at 1/3 failed every other run; Model Exchange
+    // Exchange calls in the mix four runs of 1000 random sequences measured 0.33 to 0.39
+    // per sequence, so a bar at 1/3 failed one of them; Model Exchange
     // integrator steps in every twentieth, measured 0.12 to 0.14 per sequence, some of
     // them asking for an event), and steps were discarded.
     assert!(total.instances >= u64::from(CASES), "{total:?}");
