@@ -20,10 +20,10 @@ mod markdown;
 mod model_exchange;
 #[path = "modelDescription/build/package.rs"]
 mod package;
-#[path = "modelDescription/build/schema.rs"]
-mod schema;
 #[path = "modelDescription/build/platforms.rs"]
 mod platforms;
+#[path = "modelDescription/build/schema.rs"]
+mod schema;
 #[path = "modelDescription/build/spec.rs"]
 mod spec;
 #[path = "modelDescription/build/table.rs"]

@@ -43,14 +43,44 @@ const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f6
 const CASES: [Case; 7] = [
     case("paper_5000rpm", 5000.0, 1e-3, ContactLaw::Paper, 1.0),
     case("contact_loss_6700rpm", 6700.0, 1e-3, ContactLaw::Paper, 1.0),
-    case("contact_loss_6700rpm_kelvinVoigt", 6700.0, 1e-3, ContactLaw::KelvinVoigt, 1.0),
-    case("contact_loss_6700rpm_noTension", 6700.0, 1e-3, ContactLaw::NoTension, 1.0),
+    case(
+        "contact_loss_6700rpm_kelvinVoigt",
+        6700.0,
+        1e-3,
+        ContactLaw::KelvinVoigt,
+        1.0,
+    ),
+    case(
+        "contact_loss_6700rpm_noTension",
+        6700.0,
+        1e-3,
+        ContactLaw::NoTension,
+        1.0,
+    ),
     // Light-load rattle: 1/30 of the paper's torques at 700 rad/s.
-    case("rattle_6685rpm", 700.0 * 30.0 / PI, 1e-3, ContactLaw::KelvinVoigt, 1.0 / 30.0),
-    case("paper_5000rpm_fmu_steps_1e-5", 5000.0, 1e-5, ContactLaw::Paper, 1.0),
+    case(
+        "rattle_6685rpm",
+        700.0 * 30.0 / PI,
+        1e-3,
+        ContactLaw::KelvinVoigt,
+        1.0 / 30.0,
+    ),
+    case(
+        "paper_5000rpm_fmu_steps_1e-5",
+        5000.0,
+        1e-5,
+        ContactLaw::Paper,
+        1.0,
+    ),
     // Shorter than the solver's natural step (about 9 us here): served from the
     // continuous extension of one step taken ahead.
-    case("paper_5000rpm_fmu_steps_1e-6", 5000.0, 1e-6, ContactLaw::Paper, 1.0),
+    case(
+        "paper_5000rpm_fmu_steps_1e-6",
+        5000.0,
+        1e-6,
+        ContactLaw::Paper,
+        1.0,
+    ),
 ];
 
 fn cpu_seconds() -> f64 {

@@ -59,7 +59,10 @@ fn window() -> (f64, f64) {
     loop {
         t += period / 100.0;
         let events = sim.advance_to(t).expect("search run");
-        if let Some(e) = events.iter().find(|e| e.helix == 0 && e.to == ContactMode::Separated) {
+        if let Some(e) = events
+            .iter()
+            .find(|e| e.helix == 0 && e.to == ContactMode::Separated)
+        {
             let start = e.time - period;
             return (start, start + 4.0 * period);
         }
@@ -88,7 +91,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .collect();
     for c in &curves {
         let min = c.points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-        let max = c.points.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+        let max = c
+            .points
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::NEG_INFINITY, f64::max);
         let separated = c.points.iter().filter(|p| p.2).count() as f64 / c.points.len() as f64;
         println!(
             "{{\"law\":\"{:?}\",\"window_start_s\":{:.6},\"min_force_N\":{min:.1},\"max_force_N\":{max:.1},\"separated_fraction\":{separated:.3}}}",
@@ -98,7 +105,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (lo, hi) = curves
         .iter()
         .flat_map(|c| c.points.iter().map(|p| p.1))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| (a.min(f), b.max(f)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
+        });
     let span = hi - lo;
     let x_end = (window.1 - window.0) * 1e3;
     let root = BitMapBackend::new(&path, (1200, 600)).into_drawing_area();

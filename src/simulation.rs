@@ -11,9 +11,9 @@ mod continuation;
 mod options;
 mod saved;
 
-pub use options::{SimError, SolverOptions};
 /// Counters of the integrator since the start.
 pub use crate::solver::Stats;
+pub use options::{SimError, SolverOptions};
 
 /// A change of contact mode of one helix at a located switch (docs/model.md section 3).
 pub type ContactEvent = ModeChange;

@@ -293,7 +293,10 @@ fn model_structure(w: &mut Writer, spec: &Spec) {
         w.empty("Unknown", &[attr("index", index)]);
     }
     w.close();
-    for (list, unknowns) in [("Derivatives", derivatives), ("InitialUnknowns", initial_unknowns)] {
+    for (list, unknowns) in [
+        ("Derivatives", derivatives),
+        ("InitialUnknowns", initial_unknowns),
+    ] {
         w.open(list, &[]);
         for (index, deps) in unknowns {
             let deps: Vec<String> = deps.iter().map(u32::to_string).collect();

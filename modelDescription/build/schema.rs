@@ -30,11 +30,11 @@ fn co_simulation(model_identifier: &str) -> schema::CoSimulation {
 
 fn describe(spec: &Spec, guid: &str) -> schema::Fmi2ModelDescription {
     let m = &spec.model;
-    let variables: Vec<schema::ScalarVariable> =
-        spec.variable
-            .iter()
-            .map(|v| scalar_variable(v, crate::model_exchange::derivative_attribute(spec, v)))
-            .collect();
+    let variables: Vec<schema::ScalarVariable> = spec
+        .variable
+        .iter()
+        .map(|v| scalar_variable(v, crate::model_exchange::derivative_attribute(spec, v)))
+        .collect();
     schema::Fmi2ModelDescription {
         fmi_version: "2.0".to_owned(),
         model_name: m.name.clone(),

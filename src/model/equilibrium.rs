@@ -18,8 +18,8 @@
 //! Any other mode without stiffness (k_py = 0, k_gy = 0, k_gz = 0 with k_glr ...) makes
 //! the system singular: the equilibrium is refused with a message naming the cause.
 
-use super::{GearModel, GEAR, PINION};
 use super::mesh::HAND;
+use super::{GearModel, GEAR, PINION};
 use super::{InitialState, Torques, N_DOF, N_STATES};
 use nalgebra::{DMatrix, DVector};
 

@@ -2,7 +2,10 @@
 //! (docs/model.md sections 2 to 4), derived once, and the natural scales of its states.
 
 use super::mesh::HAND;
-use super::{ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
+use super::{
+    ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION,
+    ROTATION, TRANSLATION_Y, TRANSLATION_Z,
+};
 
 /// A torque input ramp: `at(t) = start + rate (t - t0)` (rates zero when the importer
 /// gives no derivative).

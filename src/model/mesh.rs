@@ -185,16 +185,16 @@ impl GearModel {
         let h = &c.helix;
         let (p, g, v) = (PINION, GEAR, N_DOF);
         let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
-        let u = lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
+        let u =
+            lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
         let du = lanes(|j| {
             y[v + p[j] + ty] + c.rb * y[v + p[j] + th]
                 - y[v + g[j] + ty]
                 - c.rb_g * y[v + g[j] + th]
         });
         let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + tz] - y[g[j] + tz]) - e[j]);
-        let rate = lanes(|j| {
-            c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]
-        });
+        let rate =
+            lanes(|j| c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]);
         (u, delta, rate)
     }
 
@@ -237,5 +237,4 @@ impl GearModel {
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
         self.meshes(t, y, self.modes_of(t, y)).helix(i)
     }
-
 }

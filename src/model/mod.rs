@@ -14,13 +14,13 @@ mod params;
 mod rhs;
 pub mod trig;
 
-pub use gear::{GearModel, TorqueRamp};
-pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
-pub use rhs::{GearSystem, ModeChange};
 pub use energy::Energy;
+pub use gear::{GearModel, TorqueRamp};
 pub use geometry::Geometry;
+pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
 pub use params::{ContactLaw, InitialState, MeshPhase, ParamError, Params, MIN_TEETH};
+pub use rhs::{GearSystem, ModeChange};
 
 /// Index of the first coordinate (y) of each half in the state, docs/model.md section 1
 /// order: [left, right].

@@ -258,10 +258,7 @@ impl GearModel {
                 _ => ContactMode::Separated,
             };
         }
-        let was_released = matches!(
-            mode,
-            ContactMode::DriveReleased | ContactMode::BackReleased
-        );
+        let was_released = matches!(mode, ContactMode::DriveReleased | ContactMode::BackReleased);
         match side {
             0 => ContactMode::Separated,
             s if s == mode.side() => {

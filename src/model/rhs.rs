@@ -100,7 +100,6 @@ impl GearModel {
             }
         }
     }
-
 }
 
 /// A change of contact mode of one helix, at a located switch.
@@ -158,7 +157,9 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     /// computed (it needs the accelerations).
     #[inline]
     fn events_and_rates(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64], rates: &mut [f64]) {
-        let rate = self.model.switching_functions_and_rates(t, y, self.modes, g);
+        let rate = self
+            .model
+            .switching_functions_and_rates(t, y, self.modes, g);
         for i in 0..2 {
             let base = SWITCHES_PER_HELIX * i;
             rates[base + SWITCH_DRIVE] = rate[i];

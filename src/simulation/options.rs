@@ -80,4 +80,3 @@ impl std::fmt::Display for SimError {
 }
 
 impl std::error::Error for SimError {}
-

@@ -174,7 +174,13 @@ impl<const N: usize> Integrator<N> {
             let Some(s) = (1..16)
                 .map(|j| j as f64 / 16.0)
                 .filter(|&s| cubic(s) * g_end[k] < 0.0)
-                .reduce(|a, b| if cubic(a).abs() >= cubic(b).abs() { a } else { b })
+                .reduce(|a, b| {
+                    if cubic(a).abs() >= cubic(b).abs() {
+                        a
+                    } else {
+                        b
+                    }
+                })
             else {
                 continue;
             };

@@ -2,10 +2,10 @@
 //! settings, time, state and counters, its saved state, and the continuous extension of
 //! its last step.
 
+use super::control::Controller;
 use super::dense::{DensePolynomial, StepData};
 use super::integrator::Integrator;
 use super::state::{SolverState, Stats};
-use super::control::Controller;
 use super::{Settings, SolverError};
 
 impl<const N: usize> Integrator<N> {

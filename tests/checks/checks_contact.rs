@@ -64,7 +64,10 @@ fn switching_times_do_not_depend_on_the_communication_step() {
             let mut worst: f64 = 0.0;
             for helix in 0..2 {
                 let of = |v: &[ContactEvent]| {
-                    v.iter().filter(|e| e.helix == helix).copied().collect::<Vec<_>>()
+                    v.iter()
+                        .filter(|e| e.helix == helix)
+                        .copied()
+                        .collect::<Vec<_>>()
                 };
                 let (a, b) = (of(&fine), of(&coarse));
                 assert_eq!(a.len(), b.len());
@@ -78,7 +81,10 @@ fn switching_times_do_not_depend_on_the_communication_step() {
                 p.speed,
                 fine.len()
             );
-            assert!(worst <= 1e-9, "{law:?}: switching times differ by {worst} s");
+            assert!(
+                worst <= 1e-9,
+                "{law:?}: switching times differ by {worst} s"
+            );
         }
     }
 }
@@ -178,7 +184,10 @@ fn a_state_saved_while_separated_restores_bit_exactly() {
         sim.restore(&saved).unwrap();
         assert_eq!(sim.modes()[0], ContactMode::Separated);
         assert_eq!(run(&mut sim), first, "{law:?}");
-        assert!(first.iter().any(|(_, _, e)| !e.is_empty()), "{law:?}: no switch");
+        assert!(
+            first.iter().any(|(_, _, e)| !e.is_empty()),
+            "{law:?}: no switch"
+        );
     }
 }
 
@@ -194,8 +203,8 @@ fn no_tension_modes_agree_with_the_sign_of_the_contact_force() {
             contact_law: ContactLaw::NoTension,
             ..Params::default()
         };
-        let mut sim = Simulation::new(p, SolverOptions::default(), Torques::default(), 0.0)
-            .unwrap();
+        let mut sim =
+            Simulation::new(p, SolverOptions::default(), Torques::default(), 0.0).unwrap();
         let f_st = sim.model().static_force(Torques::default());
         for k in 1..=10_000 {
             let t = k as f64 * 1e-5;

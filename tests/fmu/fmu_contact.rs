@@ -85,7 +85,9 @@ fn forces(import: &Fmi2Import, case: &Case, law: i32, rtol: f64, h: f64) -> Vec<
 #[test]
 fn forces_converge_through_contact_loss_for_every_law() {
     let import = import();
-    let mut table = String::from("| law | case | 1e-6 s | 1e-5 s | 1e-4 s | 1e-3 s |\n|---|---|---|---|---|---|\n");
+    let mut table = String::from(
+        "| law | case | 1e-6 s | 1e-5 s | 1e-4 s | 1e-3 s |\n|---|---|---|---|---|---|\n",
+    );
     let mut failures = Vec::new();
     for (law_name, law) in LAWS {
         for case in cases() {
@@ -110,7 +112,10 @@ fn forces_converge_through_contact_loss_for_every_law() {
                     .fold(0.0, f64::max);
                 row += &format!(" {worst:.1e} |");
                 if !(worst <= LIMIT) {
-                    failures.push(format!("{law_name}, {}, h = {h}: {worst:e} F_st", case.name));
+                    failures.push(format!(
+                        "{law_name}, {}, h = {h}: {worst:e} F_st",
+                        case.name
+                    ));
                 }
             }
             table += &row;
@@ -118,5 +123,8 @@ fn forces_converge_through_contact_loss_for_every_law() {
         }
     }
     println!("largest |F - F_ref| / F_st over 10 ms:\n{table}");
-    assert!(failures.is_empty(), "above {LIMIT} F_st: {failures:?}\n{table}");
+    assert!(
+        failures.is_empty(),
+        "above {LIMIT} F_st: {failures:?}\n{table}"
+    );
 }

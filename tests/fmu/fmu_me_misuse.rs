@@ -299,7 +299,10 @@ fn state_variables_are_the_continuous_states_and_derivatives() {
         assert_eq!(b.fmi2SetContinuousStates(c, x.as_ptr(), NX), OK);
         assert_eq!(b.fmi2GetDerivatives(c, dx.as_mut_ptr(), NX), OK);
         assert_eq!(b.fmi2GetReal(c, states.as_ptr(), NX, xs.as_mut_ptr()), OK);
-        assert_eq!(b.fmi2GetReal(c, derivatives.as_ptr(), NX, dxs.as_mut_ptr()), OK);
+        assert_eq!(
+            b.fmi2GetReal(c, derivatives.as_ptr(), NX, dxs.as_mut_ptr()),
+            OK
+        );
     }
     assert_eq!(xs, x);
     assert_eq!(dxs, dx);
@@ -313,7 +316,10 @@ fn state_variables_are_the_continuous_states_and_derivatives() {
         assert_eq!(b.fmi2ExitInitializationMode(cs), OK);
         assert_eq!(b.fmi2DoStep(cs, 0.0, 1e-4, 1), OK);
         assert_eq!(b.fmi2GetReal(cs, states.as_ptr(), 12, q.as_mut_ptr()), OK);
-        assert_eq!(b.fmi2GetReal(cs, coordinates.as_ptr(), 12, q_out.as_mut_ptr()), OK);
+        assert_eq!(
+            b.fmi2GetReal(cs, coordinates.as_ptr(), 12, q_out.as_mut_ptr()),
+            OK
+        );
         b.fmi2FreeInstance(c);
         b.fmi2FreeInstance(cs);
     }

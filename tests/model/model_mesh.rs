@@ -293,7 +293,11 @@ fn forces_of_the_right_hand_side_are_the_reported_ones_bit_for_bit() {
     // (docs/model.md section 3, "Implementation"): the accelerations the integrator sees
     // come from exactly the forces the FMU reports, in every mode of every law.
     let d = Params::default();
-    let laws = [ContactLaw::Paper, ContactLaw::KelvinVoigt, ContactLaw::NoTension];
+    let laws = [
+        ContactLaw::Paper,
+        ContactLaw::KelvinVoigt,
+        ContactLaw::NoTension,
+    ];
     for (n, law) in laws.into_iter().enumerate() {
         for phase in [MeshPhase::Angle, MeshPhase::Time] {
             let p = Params {
@@ -323,7 +327,8 @@ fn forces_of_the_right_hand_side_are_the_reported_ones_bit_for_bit() {
                     let mut dy = [0.0; 24];
                     m.rhs_in(modes, t, &y, tq, &mut dy);
                     let g = m.geometry();
-                    let expected = (-forces[0] * m.params().beta.cos() * g.rb_pinion + 0.5 * tq.motor)
+                    let expected = (-forces[0] * m.params().beta.cos() * g.rb_pinion
+                        + 0.5 * tq.motor)
                         / g.j_pinion_half;
                     assert!((dy[14] - expected).abs() <= 1e-9 * expected.abs().max(1.0));
                 }

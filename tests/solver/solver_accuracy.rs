@@ -286,7 +286,9 @@ fn a_diverging_solution_is_an_error_not_a_hang() {
         max_steps_per_call: 0,
     };
     let mut ode = Integrator::new(s, 0.0, [1.0]).unwrap();
-    let err = ode.advance_to(&mut Blowup, 2.0, &mut |_, _| {}).unwrap_err();
+    let err = ode
+        .advance_to(&mut Blowup, 2.0, &mut |_, _| {})
+        .unwrap_err();
     let t = ode.time();
     // The numerical pole lags the exact one slightly; the solver stops near it with
     // the last accepted, finite, huge state.

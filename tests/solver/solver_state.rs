@@ -40,8 +40,10 @@ fn run(ode: &mut Integrator<2>, from: f64, to: f64, calls: usize) -> Vec<Event> 
     let mut events = Vec::new();
     for k in 1..=calls {
         let t = from + (to - from) * k as f64 / calls as f64;
-        ode.advance_to(&mut Driven, t, &mut |e: &Event, _: &[f64; 2]| events.push(*e))
-            .unwrap();
+        ode.advance_to(&mut Driven, t, &mut |e: &Event, _: &[f64; 2]| {
+            events.push(*e)
+        })
+        .unwrap();
     }
     events
 }
