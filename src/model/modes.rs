@@ -76,6 +76,16 @@ impl ContactMode {
             || !matches!(self, ContactMode::DriveReleased | ContactMode::BackReleased)
     }
 
+    /// The contact mode on `side` (1 drive, -1 back), released or not.
+    fn in_contact(side: i32, released: bool) -> ContactMode {
+        match (side > 0, released) {
+            (true, false) => ContactMode::Drive,
+            (true, true) => ContactMode::DriveReleased,
+            (false, false) => ContactMode::Back,
+            (false, true) => ContactMode::BackReleased,
+        }
+    }
+
     /// The side of the dead zone: 1 at or beyond +b_n, -1 at or beyond -b_n, 0 inside.
     fn side(self) -> i32 {
         match self {
@@ -145,18 +155,17 @@ impl GearModel {
     /// the separated mode, where the spring force is zero either way.
     pub fn modes_of(&self, t: f64, y: &[f64; N_STATES]) -> ContactModes {
         let c = &self.coeffs;
-        let contact = self.meshes(t, y, [ContactMode::Drive; 2]);
-        let back = self.meshes(t, y, [ContactMode::Back; 2]);
-        let mode = |j: usize| match contact_state(contact.delta[j], c.b_n) {
-            1 if c.contact_law == ContactLaw::NoTension && contact.kelvin_voigt[j] < 0.0 => {
-                ContactMode::DriveReleased
+        let no_tension = c.contact_law == ContactLaw::NoTension;
+        let mode = |j: usize| {
+            let delta = self.meshes(t, y, [ContactMode::Separated; 2]).delta[j];
+            match contact_state(delta, c.b_n) {
+                0 => ContactMode::Separated,
+                side => {
+                    let branch = ContactMode::in_contact(side, false);
+                    let kv = self.meshes(t, y, [branch; 2]).kelvin_voigt[j];
+                    ContactMode::in_contact(side, no_tension && kv * f64::from(side) < 0.0)
+                }
             }
-            1 => ContactMode::Drive,
-            -1 if c.contact_law == ContactLaw::NoTension && back.kelvin_voigt[j] > 0.0 => {
-                ContactMode::BackReleased
-            }
-            -1 => ContactMode::Back,
-            _ => ContactMode::Separated,
         };
         [mode(0), mode(1)]
     }
@@ -237,63 +246,22 @@ impl GearModel {
         if bit(SWITCH_BACK) {
             side = if up(SWITCH_BACK) { side.max(0) } else { -1 };
         }
-        let drive_side = |released: bool| {
-            if released {
-                ContactMode::DriveReleased
-            } else {
-                ContactMode::Drive
-            }
-        };
-        let back_side = |released: bool| {
-            if released {
-                ContactMode::BackReleased
-            } else {
-                ContactMode::Back
-            }
-        };
-        if law != ContactLaw::NoTension {
-            return match side {
-                1 => ContactMode::Drive,
-                -1 => ContactMode::Back,
-                _ => ContactMode::Separated,
-            };
+        if side == 0 {
+            return ContactMode::Separated;
         }
-        let was_released = matches!(mode, ContactMode::DriveReleased | ContactMode::BackReleased);
-        match side {
-            0 => ContactMode::Separated,
-            s if s == mode.side() => {
-                // Same side: only the force's sign can have changed.
-                if bit(SWITCH_PUSH) {
-                    let pushes = if s > 0 {
-                        up(SWITCH_PUSH)
-                    } else {
-                        !up(SWITCH_PUSH)
-                    };
-                    if s > 0 {
-                        drive_side(!pushes)
-                    } else {
-                        back_side(!pushes)
-                    }
-                } else if s > 0 {
-                    drive_side(was_released)
-                } else {
-                    back_side(was_released)
-                }
-            }
-            s => {
-                // A new contact: it pushes when its Kelvin-Voigt force does.
-                let entering = if s > 0 {
-                    ContactMode::Drive
-                } else {
-                    ContactMode::Back
-                };
-                let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
-                if s > 0 {
-                    drive_side(!(kv > 0.0))
-                } else {
-                    back_side(!(kv < 0.0))
-                }
-            }
-        }
+        let released = if law != ContactLaw::NoTension {
+            false
+        } else if side != mode.side() {
+            // A new contact: it pushes when its Kelvin-Voigt force does.
+            let entering = ContactMode::in_contact(side, false);
+            let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
+            !(kv * f64::from(side) > 0.0)
+        } else if bit(SWITCH_PUSH) {
+            // Same side: the force's sign changed; pushing is rising on the drive side.
+            up(SWITCH_PUSH) != (side > 0)
+        } else {
+            matches!(mode, ContactMode::DriveReleased | ContactMode::BackReleased)
+        };
+        ContactMode::in_contact(side, released)
     }
 }
