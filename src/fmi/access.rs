@@ -4,6 +4,7 @@
 
 use super::cache::Cache;
 use super::instance::Run;
+use super::machine::Version;
 use super::table::{self, Causality, Family, Kind, Part, Variable};
 use super::values;
 use crate::model::Torques;
@@ -22,6 +23,58 @@ pub fn wrong_type(v: &Variable, asked: &str) -> String {
         article(is),
         article(asked),
     )
+}
+
+/// The value references a getter checked last, and the parts of the cache they need: a
+/// master reads the same references at every step, and comparing them with the last
+/// ones (one memory comparison) costs less than checking each again.
+#[derive(Clone, Debug, Default)]
+pub struct CheckedReferences {
+    family: Option<Family>,
+    vrs: Vec<u32>,
+    /// The parts of the cache they need, as `table::part_bit`s.
+    parts: u32,
+}
+
+impl CheckedReferences {
+    /// The parts `vrs` need, once each is known and of `family`; else the error that
+    /// names the first that is not.
+    fn parts_of(&mut self, family: Family, vrs: &[u32]) -> Result<u32, String> {
+        if self.family == Some(family) && self.vrs == vrs {
+            return Ok(self.parts);
+        }
+        // The family's bit stands in every entry only if all are known and of the family.
+        let (mut all, mut any) = (u32::MAX, 0);
+        for &vr in vrs {
+            let packed = table::packed(vr);
+            all &= packed;
+            any |= packed;
+        }
+        if all & table::family_bit(family) == 0 && !vrs.is_empty() {
+            return Err(refusal(family, vrs));
+        }
+        self.family = Some(family);
+        self.vrs.clear();
+        self.vrs.extend_from_slice(vrs);
+        self.parts = any & table::PART_BITS;
+        Ok(self.parts)
+    }
+}
+
+/// The first reference of `vrs` that is unknown or not of `family`, as an error.
+#[cold]
+fn refusal(family: Family, vrs: &[u32]) -> String {
+    for &vr in vrs {
+        match table::access(vr) {
+            None => return format!("unknown value reference {vr}"),
+            Some(a) if a.family != family => {
+                let v = &table::VARIABLES[usize::from(a.index)];
+                return wrong_type(v, family.name());
+            }
+            Some(_) => {}
+        }
+    }
+    unreachable!("refusal of references that are all known and of {family:?}")
 }
 
 /// A value to be set, checked against its variable.
@@ -44,49 +97,45 @@ impl Run {
         out: &mut [T],
         pick: impl Fn(&Cache, usize) -> T,
     ) -> Result<(), String> {
-        for &vr in vrs {
-            let a = table::access(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
-            if a.family != family {
-                let v = &table::VARIABLES[usize::from(a.index)];
-                return Err(wrong_type(v, family.name()));
-            }
-            if !self.cache.has(a.part) {
-                self.fill(a.part)?;
-            }
-        }
+        let parts = self.checked.parts_of(family, vrs)?;
+        self.fill(parts)?;
         for (value, &vr) in out.iter_mut().zip(vrs) {
-            let slot = table::access(vr).map_or(0, |a| usize::from(a.slot));
-            *value = pick(&self.cache, slot);
+            *value = pick(&self.cache, (table::packed(vr) & 0xffff) as usize);
         }
         Ok(())
     }
 
-    fn fill(&mut self, part: Part) -> Result<(), String> {
-        match part {
-            Part::Parameters => self.cache.fill_parameters(&self.setup),
-            Part::Inputs => {
-                let torques = self.torques();
-                self.cache.fill_inputs(&torques);
-            }
-            Part::Simulation => {
-                let (outputs, geometry) = {
-                    let now = self.now()?;
-                    (now.outputs(), *now.model.geometry())
-                };
-                // Set by building the simulation (in `now`).
-                let static_force = self.static_force;
-                self.cache
-                    .fill_simulation(&outputs, &geometry, static_force);
-            }
-            Part::Locals => {
-                let (x, dx) = {
-                    let now = self.now()?;
-                    (now.x, now.derivatives())
-                };
-                // What GetEventIndicators returns (with the Model Exchange bias).
-                let g = self.indicators()?;
-                self.cache.fill_locals(&x, &dx, &g);
-            }
+    /// Fills the parts of the cache that `needed` (part bits) names and it lacks; the
+    /// outputs and the Model Exchange values from one look at the simulation.
+    fn fill(&mut self, needed: u32) -> Result<(), String> {
+        let missing = |cache: &Cache, part| needed & table::part_bit(part) != 0 && !cache.has(part);
+        if missing(&self.cache, Part::Parameters) {
+            self.cache.fill_parameters(&self.setup);
+        }
+        if missing(&self.cache, Part::Inputs) {
+            let torques = self.torques();
+            self.cache.fill_inputs(&torques);
+        }
+        let outputs = missing(&self.cache, Part::Simulation);
+        let locals = missing(&self.cache, Part::Locals);
+        if !(outputs || locals) {
+            return Ok(());
+        }
+        // Set by building the simulation (in `now`).
+        let (simulation, model_exchange) = {
+            let now = self.now()?;
+            (
+                outputs.then(|| (now.outputs(), *now.model.geometry())),
+                locals.then(|| (now.x, now.derivatives(), now.indicators())),
+            )
+        };
+        if let Some((outputs, geometry)) = simulation {
+            let static_force = self.static_force;
+            self.cache
+                .fill_simulation(&outputs, &geometry, static_force);
+        }
+        if let Some((x, dx, g)) = model_exchange {
+            self.cache.fill_locals(&x, &dx, &g);
         }
         Ok(())
     }
@@ -105,6 +154,7 @@ impl Run {
     /// set: a refused call changes nothing.
     pub fn set<T: Copy>(
         &mut self,
+        version: Version,
         family: Family,
         vrs: &[u32],
         values: &[T],
@@ -117,7 +167,7 @@ impl Run {
             if Family::of(v.kind) != family {
                 return Err(wrong_type(v, family.name()));
             }
-            self.check_settable(v)?;
+            self.check_settable(v, version)?;
             check_value(v, value)?;
             checked.push((v, value));
         }
@@ -129,7 +179,7 @@ impl Run {
 
     /// Whether `v` may be set now (FMI 2.0: fixed parameters before the end of
     /// initialization, inputs also while stepping).
-    fn check_settable(&self, v: &Variable) -> Result<(), String> {
+    fn check_settable(&self, v: &Variable, version: Version) -> Result<(), String> {
         let state = self.state;
         match v.causality {
             Causality::Input => Ok(()),
@@ -138,7 +188,7 @@ impl Run {
                 "{} (value reference {}) is a fixed parameter: it cannot be set in state {}",
                 v.name,
                 v.vr,
-                state.name()
+                state.name_in(version)
             )),
             Causality::Output
             | Causality::CalculatedParameter

@@ -14,13 +14,19 @@ use super::table::{Part, N_BOOLEAN, N_INTEGER, N_REAL};
 use super::values;
 use crate::model::{Geometry, Outputs, Torques, N_STATES};
 
+// Each family's values in a power of two of slots, so that a slot read masks instead of
+// checking bounds: the getters' loop reads every output at every step.
+const REAL_CAPACITY: usize = N_REAL.next_power_of_two();
+const INTEGER_CAPACITY: usize = N_INTEGER.next_power_of_two();
+const BOOLEAN_CAPACITY: usize = N_BOOLEAN.next_power_of_two();
+
 #[derive(Clone)]
 pub struct Cache {
     /// Filled parts, indexed by `Part`.
     filled: [bool; 4],
-    pub real: [f64; N_REAL],
-    pub integer: [i32; N_INTEGER],
-    pub boolean: [bool; N_BOOLEAN],
+    pub real: [f64; REAL_CAPACITY],
+    pub integer: [i32; INTEGER_CAPACITY],
+    pub boolean: [bool; BOOLEAN_CAPACITY],
 }
 
 impl Default for Cache {
@@ -28,14 +34,29 @@ impl Default for Cache {
     fn default() -> Cache {
         Cache {
             filled: [false; 4],
-            real: [0.0; N_REAL],
-            integer: [0; N_INTEGER],
-            boolean: [false; N_BOOLEAN],
+            real: [0.0; REAL_CAPACITY],
+            integer: [0; INTEGER_CAPACITY],
+            boolean: [false; BOOLEAN_CAPACITY],
         }
     }
 }
 
 impl Cache {
+    #[inline(always)]
+    pub fn real_at(&self, slot: usize) -> f64 {
+        self.real[slot % REAL_CAPACITY]
+    }
+
+    #[inline(always)]
+    pub fn integer_at(&self, slot: usize) -> i32 {
+        self.integer[slot % INTEGER_CAPACITY]
+    }
+
+    #[inline(always)]
+    pub fn boolean_at(&self, slot: usize) -> bool {
+        self.boolean[slot % BOOLEAN_CAPACITY]
+    }
+
     pub fn has(&self, part: Part) -> bool {
         self.filled[part as usize]
     }

@@ -165,7 +165,8 @@ impl Instance {
                 format!("currentCommunicationPoint = {t} does not match the FMU's time {now}");
             return Err(refuse(self, function, &message));
         }
-        self.host.trace(&format!("{function}(t = {t}, h = {h})"));
+        self.host
+            .trace(format_args!("{function}(t = {t}, h = {h})"));
         Ok(())
     }
 

@@ -45,8 +45,8 @@ impl Instance {
         {
             return Err(format!(
                 "the state was saved in state {}, the instance is in state {}",
-                saved.state.name(),
-                current.name()
+                saved.state.name_in(self.host.version),
+                current.name_in(self.host.version)
             ));
         }
         self.run = saved.clone();

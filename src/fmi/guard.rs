@@ -196,7 +196,7 @@ unsafe fn checked_call<I: Guarded, F: FnMut(&mut I) -> Status + ?Sized>(
             .error(&format!("{function}: not allowed in state {state}"));
         return Status::Error;
     }
-    instance.host().trace(function);
+    instance.host().trace(format_args!("{function}"));
     let instance_ptr = c as *mut I;
     match catch(|| body(unsafe { &mut *instance_ptr })) {
         Ok(status) => status,

@@ -2,6 +2,7 @@
 //! resource folder, and the log categories it enabled) and its `Run` (everything a saved
 //! FMU state holds). No globals, so instances are independent.
 
+use super::access::CheckedReferences;
 use super::cache::Cache;
 use super::machine::{Category, Interface, ModelState, Status, Version};
 use super::model_exchange::Me;
@@ -88,8 +89,12 @@ impl Host {
         self.log(Status::Error, Category::StatusError, message);
     }
 
-    pub fn trace(&self, message: &str) {
-        self.log(Status::Ok, Category::All, message);
+    /// A call's trace line, formatted only when the category is on: a master steps
+    /// millions of times with logging off.
+    pub fn trace(&self, message: std::fmt::Arguments) {
+        if self.categories[Category::All as usize] {
+            self.log(Status::Ok, Category::All, &message.to_string());
+        }
     }
 
     /// Turns the named categories (none: all) on or off; an unknown or missing (None)
@@ -138,6 +143,8 @@ pub struct Run {
     pub(super) terminated: bool,
     /// The values of this state, computed at the first read after a change.
     pub(super) cache: Cache,
+    /// The references the last read checked (not part of the state: only a shortcut).
+    pub(super) checked: CheckedReferences,
     /// Model Exchange, once initialized: the importer's time, states and inputs, the
     /// contact modes and the indicator signs of the last event (docs/fmi.md, "Model
     /// Exchange"). None in Co-Simulation.
@@ -161,6 +168,7 @@ impl Default for Run {
             last_successful_time: 0.0,
             terminated: false,
             cache: Cache::default(),
+            checked: CheckedReferences::default(),
             me: None,
         }
     }

@@ -56,6 +56,8 @@ pub struct Now<'a> {
     pub x: [f64; N_STATES],
     pub modes: ContactModes,
     pub torques: Torques,
+    /// Model Exchange's indicator bias (docs/fmi.md, "Model Exchange"); zero otherwise.
+    pub bias: [f64; N_INDICATORS],
 }
 
 impl Now<'_> {
@@ -72,10 +74,14 @@ impl Now<'_> {
         dx
     }
 
+    /// The event indicators: the switching functions in the held modes plus the bias.
     pub fn indicators(&self) -> [f64; N_INDICATORS] {
         let mut g = [0.0; N_INDICATORS];
         self.model
             .switching_functions(self.t, &self.x, self.modes, &mut g);
+        for (v, b) in g.iter_mut().zip(self.bias) {
+            *v += b;
+        }
         g
     }
 }
@@ -146,6 +152,7 @@ impl Run {
                 x: me.x,
                 modes: me.modes,
                 torques: me.torques,
+                bias: me.bias,
             },
             None => Now {
                 model,
@@ -153,18 +160,14 @@ impl Run {
                 x: simulation.state(),
                 modes: simulation.modes(),
                 torques: simulation.torques(),
+                bias: [0.0; N_INDICATORS],
             },
         })
     }
 
-    /// The event indicators: the switching functions in the held modes plus the bias.
+    /// The event indicators now.
     pub(super) fn indicators(&mut self) -> Result<[f64; N_INDICATORS], String> {
-        let bias = self.me.as_ref().map_or([0.0; N_INDICATORS], |me| me.bias);
-        let mut g = self.now()?.indicators();
-        for (v, b) in g.iter_mut().zip(bias) {
-            *v += b;
-        }
-        Ok(g)
+        Ok(self.now()?.indicators())
     }
 
     fn me(&mut self) -> Result<&mut Me, String> {

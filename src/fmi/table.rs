@@ -81,6 +81,44 @@ pub fn access(vr: u32) -> Option<Access> {
     *ACCESS.get(vr as usize)?
 }
 
+/// `PACKED`'s entry where a value reference names no variable: no family's bit.
+pub const NO_ACCESS: u32 = 0;
+
+/// `ACCESS` packed into 32 bits an entry for the getters' loop (a master reads every
+/// output at every step): the slot in bits 0-15, the part one-hot in bits 16-19
+/// (`part_bit`), the family one-hot in bits 20-23 (`family_bit`). One entry more than
+/// there are value references, `NO_ACCESS`, stands for every reference beyond them.
+pub static PACKED: [u32; ACCESS.len() + 1] = pack(&ACCESS);
+
+/// The bits of `PACKED` that name parts.
+pub const PART_BITS: u32 = 0b1111 << 16;
+
+pub const fn part_bit(part: Part) -> u32 {
+    1 << (16 + part as u32)
+}
+
+pub const fn family_bit(family: Family) -> u32 {
+    1 << (20 + family as u32)
+}
+
+const fn pack(access: &[Option<Access>]) -> [u32; ACCESS.len() + 1] {
+    let mut packed = [NO_ACCESS; ACCESS.len() + 1];
+    let mut vr = 0;
+    while vr < access.len() {
+        if let Some(a) = access[vr] {
+            packed[vr] = a.slot as u32 | part_bit(a.part) | family_bit(a.family);
+        }
+        vr += 1;
+    }
+    packed
+}
+
+/// The packed entry of a value reference.
+#[inline(always)]
+pub fn packed(vr: u32) -> u32 {
+    PACKED[(vr as usize).min(ACCESS.len())]
+}
+
 /// The variable of a value reference.
 pub fn lookup(vr: u32) -> Option<&'static Variable> {
     access(vr).map(|a| &VARIABLES[usize::from(a.index)])

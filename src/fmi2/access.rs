@@ -33,7 +33,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    let pick = |cache: &Cache, slot: usize| cache.real[slot];
+    let pick = |cache: &Cache, slot: usize| cache.real_at(slot);
     unsafe { get(c, "fmi2GetReal", Family::Real, vr, nvr, value, pick) }
 }
 
@@ -44,7 +44,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    let pick = |cache: &Cache, slot: usize| cache.integer[slot];
+    let pick = |cache: &Cache, slot: usize| cache.integer_at(slot);
     unsafe { get(c, "fmi2GetInteger", Family::Integer, vr, nvr, value, pick) }
 }
 
@@ -55,7 +55,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let pick = |cache: &Cache, slot: usize| cache.boolean[slot] as fmi2Boolean;
+    let pick = |cache: &Cache, slot: usize| cache.boolean_at(slot) as fmi2Boolean;
     unsafe { get(c, "fmi2GetBoolean", Family::Boolean, vr, nvr, value, pick) }
 }
 
@@ -86,7 +86,9 @@ unsafe fn set<T: Copy>(
             let (Some(vrs), Some(values)) = (fmi::slice(vr, nvr), fmi::slice(values, nvr)) else {
                 return refuse(instance, function, "NULL value reference or value array");
             };
-            let result = instance.run.set(family, vrs, values, convert);
+            let result = instance
+                .run
+                .set(instance.host.version, family, vrs, values, convert);
             fmi::answer(instance, function, result)
         })
     }

@@ -137,9 +137,11 @@ unsafe fn set<T: Copy>(
             let (Some(vrs), Some(values)) = (fmi::slice(vr, nvr), fmi::slice(values, nvr)) else {
                 return refuse(instance, function, "NULL value reference or value array");
             };
-            let result = ty
-                .check(vrs)
-                .and_then(|()| instance.run.set(ty.family(), vrs, values, convert));
+            let result = ty.check(vrs).and_then(|()| {
+                instance
+                    .run
+                    .set(instance.host.version, ty.family(), vrs, values, convert)
+            });
             fmi::answer(instance, function, result)
         })
     }
@@ -153,7 +155,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     n_values: usize,
 ) -> fmi3Status {
-    let pick = |cache: &Cache, slot: usize| cache.real[slot];
+    let pick = |cache: &Cache, slot: usize| cache.real_at(slot);
     let (r, v) = ((vr, nvr), (values, n_values));
     unsafe { get(c, "fmi3GetFloat64", Type::Float64, r, v, pick) }
 }
@@ -166,7 +168,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     n_values: usize,
 ) -> fmi3Status {
-    let pick = |cache: &Cache, slot: usize| cache.integer[slot];
+    let pick = |cache: &Cache, slot: usize| cache.integer_at(slot);
     let (r, v) = ((vr, nvr), (values, n_values));
     unsafe { get(c, "fmi3GetInt32", Type::Int32, r, v, pick) }
 }
@@ -180,7 +182,7 @@ pub unsafe extern "C" fn fmi3GetInt64(
     values: *mut fmi3Int64,
     n_values: usize,
 ) -> fmi3Status {
-    let pick = |cache: &Cache, slot: usize| i64::from(cache.integer[slot]);
+    let pick = |cache: &Cache, slot: usize| i64::from(cache.integer_at(slot));
     let (r, v) = ((vr, nvr), (values, n_values));
     unsafe { get(c, "fmi3GetInt64", Type::Int64, r, v, pick) }
 }
@@ -193,7 +195,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     n_values: usize,
 ) -> fmi3Status {
-    let pick = |cache: &Cache, slot: usize| cache.boolean[slot];
+    let pick = |cache: &Cache, slot: usize| cache.boolean_at(slot);
     let (r, v) = ((vr, nvr), (values, n_values));
     unsafe { get(c, "fmi3GetBoolean", Type::Boolean, r, v, pick) }
 }

@@ -126,9 +126,12 @@ fn a_fixed_parameter_after_initialization_and_a_nan_input_are_refused() {
     let snapshot = raw.snapshot(c);
     assert_eq!(unsafe { b.fmi3SetFloat64(c, &k_ma, 1, &1e8, 1) }, ERROR);
     let m = raw.one_error();
-    let rule = format!("fmi3SetFloat64: K_ma (value reference {k_ma}) is a fixed parameter: it");
-    assert!(m.starts_with(&rule), "{m}");
-    assert!(m.contains("cannot be set in state "), "{m}");
+    // The state as FMI 3.0 names it (FMI 2.0's is stepComplete).
+    let rule = format!(
+        "fmi3SetFloat64: K_ma (value reference {k_ma}) is a fixed parameter: it cannot be \
+         set in state stepMode"
+    );
+    assert_eq!(m, rule);
     assert!(raw.snapshot(c) == snapshot);
     let m = "fmi3SetFloat64: motorTorque = NaN: the value must be finite";
     refused!(
