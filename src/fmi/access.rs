@@ -40,7 +40,10 @@ impl CheckedReferences {
     /// The parts `vrs` need, once each is known and of `family`; else the error that
     /// names the first that is not.
     fn parts_of(&mut self, family: Family, vrs: &[u32]) -> Result<u32, String> {
-        if self.family == Some(family) && self.vrs == vrs {
+        // A few references are checked faster than compared (the comparison is a call).
+        const FEW: usize = 8;
+        let kept = vrs.len() > FEW;
+        if kept && self.family == Some(family) && self.vrs == vrs {
             return Ok(self.parts);
         }
         // The family's bit stands in every entry only if all are known and of the family.
@@ -53,11 +56,14 @@ impl CheckedReferences {
         if all & table::family_bit(family) == 0 && !vrs.is_empty() {
             return Err(refusal(family, vrs));
         }
-        self.family = Some(family);
-        self.vrs.clear();
-        self.vrs.extend_from_slice(vrs);
-        self.parts = any & table::PART_BITS;
-        Ok(self.parts)
+        let parts = any & table::PART_BITS;
+        if kept {
+            self.family = Some(family);
+            self.vrs.clear();
+            self.vrs.extend_from_slice(vrs);
+            self.parts = parts;
+        }
+        Ok(parts)
     }
 }
 
@@ -98,7 +104,9 @@ impl Run {
         pick: impl Fn(&Cache, usize) -> T,
     ) -> Result<(), String> {
         let parts = self.checked.parts_of(family, vrs)?;
-        self.fill(parts)?;
+        if !self.cache.has_all(parts) {
+            self.fill(parts)?;
+        }
         for (value, &vr) in out.iter_mut().zip(vrs) {
             *value = pick(&self.cache, (table::packed(vr) & 0xffff) as usize);
         }

@@ -10,7 +10,7 @@
 //! evaluation no output read should pay for).
 
 use super::model_exchange::N_INDICATORS;
-use super::table::{Part, N_BOOLEAN, N_INTEGER, N_REAL};
+use super::table::{part_bit, Part, N_BOOLEAN, N_INTEGER, N_REAL};
 use super::values;
 use crate::model::{Geometry, Outputs, Torques, N_STATES};
 
@@ -22,8 +22,8 @@ const BOOLEAN_CAPACITY: usize = N_BOOLEAN.next_power_of_two();
 
 #[derive(Clone)]
 pub struct Cache {
-    /// Filled parts, indexed by `Part`.
-    filled: [bool; 4],
+    /// The filled parts, as `table::part_bit`s.
+    filled: u32,
     pub real: [f64; REAL_CAPACITY],
     pub integer: [i32; INTEGER_CAPACITY],
     pub boolean: [bool; BOOLEAN_CAPACITY],
@@ -33,7 +33,7 @@ impl Default for Cache {
     /// Nothing computed yet.
     fn default() -> Cache {
         Cache {
-            filled: [false; 4],
+            filled: 0,
             real: [0.0; REAL_CAPACITY],
             integer: [0; INTEGER_CAPACITY],
             boolean: [false; BOOLEAN_CAPACITY],
@@ -58,30 +58,34 @@ impl Cache {
     }
 
     pub fn has(&self, part: Part) -> bool {
-        self.filled[part as usize]
+        self.filled & part_bit(part) != 0
+    }
+
+    /// Whether every part of `parts` (part bits) is filled.
+    #[inline(always)]
+    pub fn has_all(&self, parts: u32) -> bool {
+        parts & !self.filled == 0
     }
 
     /// The inputs, outputs and calculated parameters are stale.
     pub fn forget_simulation(&mut self) {
-        self.filled[Part::Inputs as usize] = false;
-        self.filled[Part::Simulation as usize] = false;
-        self.filled[Part::Locals as usize] = false;
+        self.filled &= part_bit(Part::Parameters);
     }
 
     pub fn fill_parameters(&mut self, setup: &values::Setup) {
         values::fill_parameters(self, setup);
-        self.filled[Part::Parameters as usize] = true;
+        self.filled |= part_bit(Part::Parameters);
     }
 
     pub fn fill_inputs(&mut self, torques: &Torques) {
         values::fill_inputs(self, torques);
-        self.filled[Part::Inputs as usize] = true;
+        self.filled |= part_bit(Part::Inputs);
     }
 
     /// The outputs now; `static_force`: F_st at the motor torque of the initialization.
     pub fn fill_simulation(&mut self, outputs: &Outputs, geometry: &Geometry, static_force: f64) {
         values::fill_simulation(self, outputs, geometry, static_force);
-        self.filled[Part::Simulation as usize] = true;
+        self.filled |= part_bit(Part::Simulation);
     }
 
     /// The states `x`, their derivatives `dx` and the event indicators `g` now.
@@ -92,6 +96,6 @@ impl Cache {
         g: &[f64; N_INDICATORS],
     ) {
         values::fill_locals(self, x, dx, g);
-        self.filled[Part::Locals as usize] = true;
+        self.filled |= part_bit(Part::Locals);
     }
 }
