@@ -59,6 +59,29 @@ pub fn rust_table(spec: &Spec, guid: &str, token: &str) -> Result<String, String
         cats.join(", ")
     )
     .unwrap();
+    writeln!(
+        w,
+        "/// The log categories, in the order of `LOG_CATEGORIES`.\n\
+         #[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum Category {{"
+    )
+    .unwrap();
+    for (i, c) in spec.log_category.iter().enumerate() {
+        let variant = c
+            .name
+            .strip_prefix("log")
+            .filter(|v| v.starts_with(|ch: char| ch.is_ascii_uppercase()))
+            .filter(|v| v.chars().all(|ch| ch.is_ascii_alphanumeric()))
+            .ok_or_else(|| {
+                format!(
+                    "variables.toml: log category {:?}: the name must be log<Name> (letters \
+                     and digits)",
+                    c.name
+                )
+            })?;
+        writeln!(w, "    /// `{}`: {}", c.name, c.description).unwrap();
+        writeln!(w, "    {variant} = {i},").unwrap();
+    }
+    writeln!(w, "}}").unwrap();
 
     for v in &spec.variable {
         if group_of(v.ty, v.causality).is_none() {

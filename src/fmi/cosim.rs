@@ -4,7 +4,8 @@
 
 use super::guard::refuse;
 use super::instance::{Instance, Run};
-use super::machine::{Category, Interface, ModelState, Status};
+use super::machine::{Interface, ModelState, Status};
+use super::table::Category;
 use super::table::{self, Kind};
 use super::values;
 use crate::model::Torques;

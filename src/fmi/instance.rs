@@ -4,8 +4,9 @@
 
 use super::access::CheckedReferences;
 use super::cache::Cache;
-use super::machine::{Category, Interface, ModelState, Status, Version};
+use super::machine::{Interface, ModelState, Status, Version};
 use super::model_exchange::Me;
+use super::table::Category;
 use super::table::{self, Kind, Start};
 use super::values::{self, Setup};
 use crate::model::{Params, Torques};
@@ -59,13 +60,15 @@ impl Host {
         logger: Box<dyn Logger>,
         logging_on: bool,
     ) -> Host {
+        // Errors are always reported (the host needs them most); debug categories follow
+        // loggingOn.
+        let mut categories = [logging_on; table::LOG_CATEGORIES.len()];
+        categories[Category::StatusError as usize] = true;
         Host {
             name,
             resource_dir,
             logger,
-            // Errors are always reported (the host needs them most); debug categories
-            // follow loggingOn.
-            categories: [true, logging_on, logging_on, logging_on],
+            categories,
             version: Version::Fmi2,
             step_options: StepOptions::default(),
         }

@@ -259,12 +259,3 @@ pub enum Status {
     Error,
     Fatal,
 }
-
-/// The log categories of variables.toml, in the order of `table::LOG_CATEGORIES`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Category {
-    StatusError = 0,
-    StatusWarning = 1,
-    Events = 2,
-    All = 3,
-}

@@ -33,7 +33,7 @@ pub use guard::{with_instance_as, Guarded};
 pub use instance::{c_texts, start_setup, Host, Instance, Logger, Run, StepOptions};
 pub use machine::*;
 pub use model_exchange::{DiscreteUpdate, Me, N_INDICATORS};
-pub use table::Family;
+pub use table::{Category, Family};
 
 #[cfg(test)]
 mod tests;
