@@ -16,6 +16,28 @@ use super::state::SolverState;
 use super::{OdeSystem, SolverError};
 use crate::codec::{Reader, Writer};
 
+/// `$dispatch(args)`: the `#[inline(always)]` method `$body` compiled twice, for the
+/// caller's instruction set and, as `$avx` (`#[target_feature]`), for AVX; the AVX copy
+/// runs when the CPU has it. The arguments are written once for both copies.
+macro_rules! avx_dispatch {
+    ($dispatch:ident, $avx:ident => $body:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        fn $dispatch<S: OdeSystem<N>>(&mut self, $($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the CPU supports AVX, checked just above.
+                return unsafe { self.$avx($($arg),*) };
+            }
+            self.$body($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        fn $avx<S: OdeSystem<N>>(&mut self, $($arg: $ty),*) -> $ret {
+            self.$body($($arg),*)
+        }
+    };
+}
+
 /// One natural step taken past the time served.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepAhead<const N: usize> {
@@ -261,36 +283,13 @@ impl<const N: usize> Integrator<N> {
         }
     }
 
-    /// `advance_to_any` compiled for AVX when the CPU has it (chosen at run time, so the
-    /// library still runs on any x86-64): three-operand instructions and four-wide
-    /// vectors. Without FMA contraction every operation rounds as in SSE2, so both paths
-    /// give bit-identical results (docs/decisions.md, "Performance").
-    fn run<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t_end: f64,
-        defer_after: f64,
-        on_event: &mut dyn FnMut(&Event, &[f64; N]),
-    ) -> Result<(), SolverError> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU supports AVX, checked just above.
-            return unsafe { self.run_avx(sys, t_end, defer_after, on_event) };
-        }
-        self.advance_to_any(sys, t_end, defer_after, on_event)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn run_avx<S: OdeSystem<N>>(
-        &mut self,
-        sys: &mut S,
-        t_end: f64,
-        defer_after: f64,
-        on_event: &mut dyn FnMut(&Event, &[f64; N]),
-    ) -> Result<(), SolverError> {
-        self.advance_to_any(sys, t_end, defer_after, on_event)
-    }
+    // `run`: `advance_to_any` compiled for AVX when the CPU has it (chosen at run time, so
+    // the library still runs on any x86-64): three-operand instructions and four-wide
+    // vectors. Without FMA contraction every operation rounds as in SSE2, so both paths
+    // give bit-identical results (docs/decisions.md, "Performance").
+    avx_dispatch!(run, run_avx => advance_to_any(
+        sys: &mut S, t_end: f64, defer_after: f64, on_event: &mut dyn FnMut(&Event, &[f64; N])
+    ) -> Result<(), SolverError>);
 }
 
 /// What a step ahead changes in the integrator, to put back when it is undone: a copy of
