@@ -317,3 +317,19 @@ macro_rules! version_wrappers {
     };
 }
 pub(crate) use version_wrappers;
+
+/// Exported functions that take the instance alone (`$component`, answering `$status`):
+/// each a checked call, `with_instance` or `with_result` of its version, of its body in
+/// the states `allowed`, under its own name.
+macro_rules! instance_calls {
+    ($component:ty => $status:ty; $($(#[$doc:meta])* $name:ident($allowed:expr) => $with:ident($body:expr);)*) => {
+        $(
+            $(#[$doc])*
+            #[cfg_attr(feature = "gear-fmu", no_mangle)]
+            pub unsafe extern "C" fn $name(c: $component) -> $status {
+                unsafe { $with(c, stringify!($name), $allowed, $body) }
+            }
+        )*
+    };
+}
+pub(crate) use instance_calls;

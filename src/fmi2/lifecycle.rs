@@ -190,43 +190,20 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     }
 }
 
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance(c, "fmi2EnterInitializationMode", SETUP, |instance| {
-            instance.run.enter_initialization();
-            Status::Ok
-        })
-    }
-}
-
-/// Builds the simulation; a parameter that breaks a rule is reported with its name and
-/// the rule, and the instance goes to `error`.
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_result(c, "fmi2ExitInitializationMode", INIT, |instance| {
-            instance.run.exit_initialization()
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance(c, "fmi2Terminate", TERMINATE, |instance| {
-            instance.run.terminate();
-            Status::Ok
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        with_instance(c, "fmi2Reset", ANY_BUT_FATAL, |instance| {
-            instance.reset();
-            Status::Ok
-        })
-    }
+fmi::instance_calls! { fmi2Component => fmi2Status;
+    fmi2EnterInitializationMode(SETUP) => with_instance(|instance| {
+        instance.run.enter_initialization();
+        Status::Ok
+    });
+    /// Builds the simulation; a parameter that breaks a rule is reported with its name and
+    /// the rule, and the instance goes to `error`.
+    fmi2ExitInitializationMode(INIT) => with_result(|instance| instance.run.exit_initialization());
+    fmi2Terminate(TERMINATE) => with_instance(|instance| {
+        instance.run.terminate();
+        Status::Ok
+    });
+    fmi2Reset(ANY_BUT_FATAL) => with_instance(|instance| {
+        instance.reset();
+        Status::Ok
+    });
 }

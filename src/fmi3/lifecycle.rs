@@ -225,54 +225,27 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     }
 }
 
-/// Builds the simulation; Co-Simulation with event mode used starts in eventMode, else in
-/// stepMode; Model Exchange in eventMode.
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_result(c, "fmi3ExitInitializationMode", INIT, |instance| {
-            let event_mode = instance.host.step_options.event_mode_used;
-            instance.run.exit_initialization_into(event_mode)
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_result(c, "fmi3EnterEventMode", ENTER_EVENT, |instance| {
-            let event_mode_used = instance.host.step_options.event_mode_used;
-            instance.run.enter_event_mode_3(event_mode_used)
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3EnterStepMode", EVENT, |instance| {
-            instance.run.enter_step_mode();
-            Status::Ok
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3Terminate", TERMINATE, |instance| {
-            instance.run.terminate();
-            Status::Ok
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3Reset", ANY_BUT_FATAL, |instance| {
-            instance.reset();
-            Status::Ok
-        })
-    }
+fmi::instance_calls! { fmi3Instance => fmi3Status;
+    /// Builds the simulation; Co-Simulation with event mode used starts in eventMode, else
+    /// in stepMode; Model Exchange in eventMode.
+    fmi3ExitInitializationMode(INIT) => with_result(|instance| {
+        let event_mode = instance.host.step_options.event_mode_used;
+        instance.run.exit_initialization_into(event_mode)
+    });
+    fmi3EnterEventMode(ENTER_EVENT) => with_result(|instance| {
+        let event_mode_used = instance.host.step_options.event_mode_used;
+        instance.run.enter_event_mode_3(event_mode_used)
+    });
+    fmi3EnterStepMode(EVENT) => with_instance(|instance| {
+        instance.run.enter_step_mode();
+        Status::Ok
+    });
+    fmi3Terminate(TERMINATE) => with_instance(|instance| {
+        instance.run.terminate();
+        Status::Ok
+    });
+    fmi3Reset(ANY_BUT_FATAL) => with_instance(|instance| {
+        instance.reset();
+        Status::Ok
+    });
 }
