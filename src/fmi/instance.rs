@@ -18,6 +18,54 @@ pub trait Logger {
     fn log(&self, instance_name: &CStr, status: Status, category: &str, message: &str);
 }
 
+/// An importer's log callback (`F`, the function type of one interface version) and the
+/// environment it is called with.
+#[derive(Clone, Copy)]
+pub struct HostLogger<F> {
+    pub callback: Option<F>,
+    pub environment: *mut std::ffi::c_void,
+}
+
+/// How one interface version's log callback takes a message.
+pub trait LogCallback: Copy {
+    /// # Safety
+    /// `self` is the importer's callback, `environment` the environment it gave with it.
+    unsafe fn send(self, environment: *mut std::ffi::c_void, entry: LogEntry);
+}
+
+/// One message as a log callback takes it.
+pub struct LogEntry<'a> {
+    pub instance_name: &'a CStr,
+    pub status: Status,
+    pub category: &'a CStr,
+    pub message: &'a CStr,
+}
+
+impl<F> HostLogger<F> {
+    pub fn new(callback: Option<F>, environment: *mut std::ffi::c_void) -> Self {
+        HostLogger {
+            callback,
+            environment,
+        }
+    }
+}
+
+impl<F: LogCallback> Logger for HostLogger<F> {
+    fn log(&self, instance_name: &CStr, status: Status, category: &str, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let (category, message) = c_texts(category, message);
+        let entry = LogEntry {
+            instance_name,
+            status,
+            category: &category,
+            message: &message,
+        };
+        unsafe { callback.send(self.environment, entry) };
+    }
+}
+
 /// A log call's category and message as C strings (a NUL inside the message, which C
 /// cannot carry, becomes a space).
 pub fn c_texts(category: &str, message: &str) -> (CString, CString) {

@@ -4,7 +4,6 @@
 
 use crate::fmi::{self, refuse, Run, Status};
 use fmi_sys::fmi2::*;
-use std::ffi::CStr;
 
 pub fn status(s: Status) -> fmi2Status {
     match s {
@@ -46,26 +45,31 @@ pub unsafe fn status_query<T>(
 }
 
 /// fmi2CallbackFunctions' logger and componentEnvironment.
-pub struct Logger {
-    pub callback: fmi2CallbackLogger,
-    pub environment: fmi2ComponentEnvironment,
-}
+pub type Logger = fmi::HostLogger<LogFunction>;
 
-impl fmi::Logger for Logger {
-    fn log(&self, instance_name: &CStr, s: Status, category: &str, message: &str) {
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let (category, message) = fmi::c_texts(category, message);
+/// fmi2CallbackLogger's function.
+type LogFunction = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+impl fmi::LogCallback for LogFunction {
+    unsafe fn send(self, environment: fmi2ComponentEnvironment, entry: fmi::LogEntry) {
         // The message goes as data behind "%s": a '%' in it is never a conversion.
+        let (name, category) = (entry.instance_name.as_ptr(), entry.category.as_ptr());
+        let message = entry.message.as_ptr();
         unsafe {
-            callback(
-                self.environment,
-                instance_name.as_ptr(),
-                status(s),
-                category.as_ptr(),
+            self(
+                environment,
+                name,
+                status(entry.status),
+                category,
                 c"%s".as_ptr(),
-                message.as_ptr(),
+                message,
             )
         };
     }

@@ -59,10 +59,7 @@ pub unsafe fn instantiate(
         return std::ptr::null_mut();
     }
     let functions = unsafe { &*args.functions };
-    let logger = || Logger {
-        callback: functions.logger,
-        environment: functions.componentEnvironment,
-    };
+    let logger = || Logger::new(functions.logger, functions.componentEnvironment);
     let result = fmi::catch(|| {
         if args.instance_name.is_null() {
             return Err("fmi2Instantiate: instanceName is NULL".to_owned());

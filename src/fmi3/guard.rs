@@ -4,7 +4,6 @@
 
 use crate::fmi::{self, refuse, Instance, Status};
 use fmi_sys::fmi3::*;
-use std::ffi::CStr;
 
 /// An FMI 3.0 instance: the core's `Instance` first (`#[repr(C)]`, so the core's
 /// `with_instance` finds it at the same address) and the intermediate-update callback.
@@ -47,25 +46,16 @@ pub unsafe fn write<T>(
 }
 
 /// fmi3LogMessageCallback and the instance environment it is called with.
-pub struct Logger {
-    pub callback: fmi3LogMessageCallback,
-    pub environment: fmi3InstanceEnvironment,
-}
+pub type Logger = fmi::HostLogger<LogFunction>;
 
-impl fmi::Logger for Logger {
-    fn log(&self, _instance_name: &CStr, s: Status, category: &str, message: &str) {
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let (category, message) = fmi::c_texts(category, message);
-        // FMI 3.0 passes the message as a plain string (no format string).
-        unsafe {
-            callback(
-                self.environment,
-                status(s),
-                category.as_ptr(),
-                message.as_ptr(),
-            )
-        };
+/// fmi3LogMessageCallback's function.
+type LogFunction =
+    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+
+impl fmi::LogCallback for LogFunction {
+    /// FMI 3.0 passes the message as a plain string (no format string) and no name.
+    unsafe fn send(self, environment: fmi3InstanceEnvironment, entry: fmi::LogEntry) {
+        let (category, message) = (entry.category.as_ptr(), entry.message.as_ptr());
+        unsafe { self(environment, status(entry.status), category, message) };
     }
 }

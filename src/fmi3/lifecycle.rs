@@ -26,6 +26,24 @@ struct Request {
     intermediate_update: fmi3IntermediateUpdateCallback,
 }
 
+impl Request {
+    /// What every instantiation is given (the instance's name, the instantiation token,
+    /// the resource path; logging, the logger); the rest as for Model Exchange.
+    fn new(names: (fmi3String, fmi3String, fmi3String), logging_on: bool, logger: Logger) -> Self {
+        let (name, token, resource_path) = names;
+        Request {
+            name,
+            token,
+            resource_path,
+            logging_on,
+            interface: Interface::ModelExchange,
+            step_options: StepOptions::default(),
+            logger,
+            intermediate_update: None,
+        }
+    }
+}
+
 /// The instance of `r`, or NULL with the reason sent to the host's logger.
 ///
 /// # Safety
@@ -52,10 +70,7 @@ unsafe fn instantiate(function: &str, r: Request) -> fmi3Instance {
             let path = unsafe { CStr::from_ptr(r.resource_path) };
             PathBuf::from(path.to_string_lossy().into_owned())
         });
-        let logger = Box::new(Logger {
-            callback: r.logger.callback,
-            environment: r.logger.environment,
-        });
+        let logger = Box::new(r.logger);
         let host = Host::new(name, resource_dir, logger, r.logging_on).fmi3(r.step_options);
         let note = match &host.resource_dir {
             Some(dir) => format!("resources in {}", dir.display()),
@@ -99,20 +114,10 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let request = Request {
-        name: instance_name,
-        token: instantiation_token,
-        resource_path,
-        logging_on,
-        interface: Interface::ModelExchange,
-        step_options: StepOptions::default(),
-        logger: Logger {
-            callback: log_message,
-            environment: instance_environment,
-        },
-        intermediate_update: None,
-    };
-    unsafe { instantiate("fmi3InstantiateModelExchange", request) }
+    let names = (instance_name, instantiation_token, resource_path);
+    let logger = Logger::new(log_message, instance_environment);
+    let r = Request::new(names, logging_on, logger);
+    unsafe { instantiate("fmi3InstantiateModelExchange", r) }
 }
 
 /// `requiredIntermediateVariables` are accepted: every variable may be read inside the
@@ -132,21 +137,17 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: fmi3LogMessageCallback,
     intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
+    let names = (instance_name, instantiation_token, resource_path);
+    let logger = Logger::new(log_message, instance_environment);
+    let r = Request::new(names, logging_on, logger);
     let request = Request {
-        name: instance_name,
-        token: instantiation_token,
-        resource_path,
-        logging_on,
         interface: Interface::CoSimulation,
         step_options: StepOptions {
             event_mode_used,
             early_return_allowed,
         },
-        logger: Logger {
-            callback: log_message,
-            environment: instance_environment,
-        },
         intermediate_update,
+        ..r
     };
     unsafe { instantiate("fmi3InstantiateCoSimulation", request) }
 }
@@ -165,10 +166,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lock_preemption: fmi3LockPreemptionCallback,
     _unlock_preemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    let logger = Logger {
-        callback: log_message,
-        environment: instance_environment,
-    };
+    let logger = Logger::new(log_message, instance_environment);
     let name = match instance_name.is_null() {
         true => c"",
         false => unsafe { CStr::from_ptr(instance_name) },
