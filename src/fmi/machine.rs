@@ -165,90 +165,94 @@ impl ModelState {
     }
 }
 
-/// The states in which a function may be called (docs/fmi.md, "State machine").
-pub type Allowed = &'static [ModelState];
+/// The states in which a function may be called (docs/fmi.md, "State machine"): bit k
+/// for the state of discriminant k.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Allowed(u16);
+
+impl Allowed {
+    /// Every state (`Fatal` is the last).
+    pub const ALL: Allowed = Allowed((1 << (Fatal as u16 + 1)) - 1);
+
+    pub const fn of(states: &[ModelState]) -> Allowed {
+        let mut bits = 0;
+        let mut i = 0;
+        while i < states.len() {
+            bits |= 1 << states[i] as u16;
+            i += 1;
+        }
+        Allowed(bits)
+    }
+
+    pub const fn without(self, states: &[ModelState]) -> Allowed {
+        Allowed(self.0 & !Allowed::of(states).0)
+    }
+
+    pub fn contains(self, state: &ModelState) -> bool {
+        self.0 & (1 << *state as u16) != 0
+    }
+}
 
 use ModelState::*;
-/// The FMU-state functions, logging control, reset and the refusals of what is not provided.
-pub const ANY_BUT_FATAL: Allowed = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-];
+/// The FMU-state functions, logging control, reset and the refusals of what is not
+/// provided (not from inside the intermediate-update callback).
+pub const ANY_BUT_FATAL: Allowed = Allowed::ALL.without(&[IntermediateUpdate, Fatal]);
 /// Setting up the experiment and entering initialization.
-pub const SETUP: Allowed = &[Instantiated];
+pub const SETUP: Allowed = Allowed::of(&[Instantiated]);
 /// Leaving initialization.
-pub const INIT: Allowed = &[InitializationMode];
+pub const INIT: Allowed = Allowed::of(&[InitializationMode]);
 /// Taking a step.
-pub const STEPPING: Allowed = &[StepComplete];
+pub const STEPPING: Allowed = Allowed::of(&[StepComplete]);
 /// Setting values and input derivatives (once initialized: inputs only).
-pub const SET_VALUES: Allowed = &[
+pub const SET_VALUES: Allowed = Allowed::of(&[
     Instantiated,
     InitializationMode,
     StepComplete,
     EventMode,
     ContinuousTimeMode,
-];
-/// Getting values.
-pub const GET_VALUES: Allowed = &[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    EventMode,
-    ContinuousTimeMode,
-    IntermediateUpdate,
-    Terminated,
-    Error,
-];
+]);
+/// Getting values: once there are values to get, and while not fatal.
+pub const GET_VALUES: Allowed = Allowed::ALL.without(&[Instantiated, Fatal]);
 /// FMI 3.0 Co-Simulation: the output derivatives (of the state reached).
-pub const OUTPUT_DERIVATIVES: Allowed = &[
+pub const OUTPUT_DERIVATIVES: Allowed = Allowed::of(&[
     StepComplete,
     StepFailed,
     EventMode,
     IntermediateUpdate,
     Terminated,
     Error,
-];
+]);
 /// FMI 3.0: entering event mode (Co-Simulation with event mode used: between steps;
 /// Model Exchange: from continuous time).
-pub const ENTER_EVENT: Allowed = &[StepComplete, ContinuousTimeMode];
+pub const ENTER_EVENT: Allowed = Allowed::of(&[StepComplete, ContinuousTimeMode]);
 /// FMI 3.0: the discrete-state update, leaving event mode for steps.
-pub const EVENT: Allowed = &[EventMode];
+pub const EVENT: Allowed = Allowed::of(&[EventMode]);
 /// Terminating.
-pub const TERMINATE: Allowed = &[StepComplete, StepFailed, EventMode, ContinuousTimeMode];
+pub const TERMINATE: Allowed =
+    Allowed::of(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]);
 /// Model Exchange: setting the time, entering event mode.
-pub const ME_TIME: Allowed = &[EventMode, ContinuousTimeMode];
+pub const ME_TIME: Allowed = Allowed::of(&[EventMode, ContinuousTimeMode]);
 /// Model Exchange: setting the states, completing an integrator step.
-pub const ME_CONTINUOUS: Allowed = &[ContinuousTimeMode];
+pub const ME_CONTINUOUS: Allowed = Allowed::of(&[ContinuousTimeMode]);
 /// Model Exchange: the event iteration and leaving it.
-pub const ME_EVENT: Allowed = &[EventMode];
+pub const ME_EVENT: Allowed = Allowed::of(&[EventMode]);
 /// Model Exchange: the derivatives.
-pub const ME_DERIVATIVES: Allowed = &[EventMode, ContinuousTimeMode, Terminated, Error];
-/// Model Exchange: the states and the event indicators (in initialization mode: those of
-/// the initial state).
-pub const ME_STATES: Allowed = &[
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-];
+pub const ME_DERIVATIVES: Allowed =
+    Allowed::of(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 /// Model Exchange: the nominals (from the parameters, so also before initialization).
-pub const ME_NOMINALS: Allowed = &[
+pub const ME_NOMINALS: Allowed = Allowed::of(&[
     Instantiated,
     InitializationMode,
     EventMode,
     ContinuousTimeMode,
     Terminated,
     Error,
-];
+]);
+/// Model Exchange: the states and the event indicators: as the nominals, but once there
+/// are states (in initialization mode: those of the initial state).
+pub const ME_STATES: Allowed = ME_NOMINALS.without(&[Instantiated]);
 /// The status queries of Co-Simulation.
-pub const STATUS: Allowed = &[StepComplete, StepFailed, Terminated];
+pub const STATUS: Allowed = Allowed::of(&[StepComplete, StepFailed, Terminated]);
 
 /// What a call answers; each interface version translates it to its own status type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -161,7 +161,7 @@ pub unsafe extern "C" fn fmi3DoStep(
 unsafe fn intermediate_update_mode(c: fmi3Instance, mode: IntermediateUpdateMode) {
     let allowed = match mode {
         IntermediateUpdateMode::Enter => STEPPING,
-        IntermediateUpdateMode::Leave => &[fmi::ModelState::IntermediateUpdate],
+        IntermediateUpdateMode::Leave => fmi::Allowed::of(&[fmi::ModelState::IntermediateUpdate]),
     };
     let _ = unsafe {
         fmi::with_instance(c, "fmi3DoStep", allowed, |instance| {
