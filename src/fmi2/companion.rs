@@ -7,7 +7,8 @@
 //! directional derivatives and cancelling are not provided: they answer fmi2Error.
 
 use super::guard::status;
-use super::lifecycle::{self, InstantiateArgs};
+use super::lifecycle;
+pub use super::lifecycle::InstantiateArgs;
 use crate::fmi::companion::{CompanionInstance, CompanionModel};
 use crate::fmi::{self, Interface, Status};
 use crate::fmi::{ModelState, ANY_BUT_FATAL, GET_VALUES, INIT, SETUP, SET_VALUES, STATUS};
@@ -32,22 +33,7 @@ fn refuse_with<M>(instance: &Instance<M>, function: &str, message: &str) -> Stat
     Status::Error
 }
 
-pub unsafe fn instantiate<M: CompanionModel>(
-    instance_name: fmi2String,
-    fmu_type: fmi2Type,
-    fmu_guid: fmi2String,
-    fmu_resource_location: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    logging_on: fmi2Boolean,
-) -> fmi2Component {
-    let args = InstantiateArgs {
-        instance_name,
-        fmu_type,
-        fmu_guid,
-        fmu_resource_location,
-        functions,
-        logging_on,
-    };
+pub unsafe fn instantiate<M: CompanionModel>(args: InstantiateArgs) -> fmi2Component {
     let interface_of = |fmu_type| match fmu_type == fmi2Type_fmi2CoSimulation {
         true => Ok(Interface::CoSimulation),
         false => Err(format!(

@@ -38,7 +38,7 @@ macro_rules! fmi2_companion_exports {
                 fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE () -> *const ::std::os::raw::c_char => c"default".as_ptr();
                 fmi2GetVersion: fmi2GetVersionTYPE () -> *const ::std::os::raw::c_char => c"2.0".as_ptr();
                 fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE (i: fmi2Component, on: fmi2Boolean, n: usize, cat: *const fmi2String) -> fmi2Status => c::set_debug_logging::<M>(i, on, n, cat);
-                fmi2Instantiate: fmi2InstantiateTYPE (name: fmi2String, ty: fmi2Type, guid: fmi2String, res: fmi2String, f: *const fmi2CallbackFunctions, _v: fmi2Boolean, on: fmi2Boolean) -> fmi2Component => c::instantiate::<M>(name, ty, guid, res, f, on);
+                fmi2Instantiate: fmi2InstantiateTYPE (name: fmi2String, ty: fmi2Type, guid: fmi2String, res: fmi2String, f: *const fmi2CallbackFunctions, _v: fmi2Boolean, on: fmi2Boolean) -> fmi2Component => c::instantiate::<M>(c::InstantiateArgs { instance_name: name, fmu_type: ty, fmu_guid: guid, fmu_resource_location: res, functions: f, logging_on: on });
                 fmi2FreeInstance: fmi2FreeInstanceTYPE (i: fmi2Component) -> () => c::free_instance::<M>(i);
                 fmi2SetupExperiment: fmi2SetupExperimentTYPE (i: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> fmi2Status => c::setup_experiment::<M>(i, td, tol, t0, sd, t1);
                 fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE (i: fmi2Component) -> fmi2Status => c::enter_initialization_mode::<M>(i);
