@@ -104,12 +104,35 @@ pub struct DrivetrainOutputs {
 /// The reference: the gear model, the motor and the load integrated together.
 #[derive(Clone, Debug)]
 pub struct Drivetrain {
+    plant: Plant,
+    integrator: Integrator<N_DRIVETRAIN>,
+}
+
+/// What the reference integrates: the models and their discrete state.
+#[derive(Clone, Debug)]
+struct Plant {
     model: GearModel,
     motor: MotorParams,
     load: LoadParams,
-    integrator: Integrator<N_DRIVETRAIN>,
     modes: ContactModes,
     load_stepped: bool,
+}
+
+impl Plant {
+    /// The system in the held contact modes; the gear's torques are the shafts' (its own
+    /// input ramp is zero).
+    fn system(&self) -> DrivetrainSystem<'_> {
+        DrivetrainSystem {
+            gear: GearSystem::with_modes(
+                &self.model,
+                TorqueRamp::constant(Torques::ZERO),
+                self.modes,
+            ),
+            motor: self.motor,
+            load: self.load,
+            load_stepped: self.load_stepped,
+        }
+    }
 }
 
 impl Drivetrain {
@@ -159,14 +182,14 @@ impl Drivetrain {
         };
         let integrator = Integrator::new(settings, 0.0, y0).map_err(|e| e.to_string())?;
         let modes = model.modes_of(0.0, &gear_y0);
-        Ok(Drivetrain {
+        let plant = Plant {
             model,
             motor,
             load,
-            integrator,
             modes,
             load_stepped,
-        })
+        };
+        Ok(Drivetrain { plant, integrator })
     }
 
     pub fn time(&self) -> f64 {
@@ -174,30 +197,21 @@ impl Drivetrain {
     }
 
     pub fn model(&self) -> &GearModel {
-        &self.model
+        &self.plant.model
     }
 
     fn advance_plain(&mut self, t_end: f64) -> Result<(), SolverError> {
-        let mut sys = DrivetrainSystem {
-            gear: GearSystem::with_modes(
-                &self.model,
-                TorqueRamp::constant(Torques::ZERO),
-                self.modes,
-            ),
-            motor: self.motor,
-            load: self.load,
-            load_stepped: self.load_stepped,
-        };
+        let mut sys = self.plant.system();
         let result = self.integrator.advance_to(&mut sys, t_end, &mut |_, _| {});
-        self.modes = sys.gear.modes;
+        self.plant.modes = sys.gear.modes;
         result
     }
 
     /// Integrates exactly to `t_end`, the load step switched on at its time exactly.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
-        if !self.load_stepped && self.load.step_time <= t_end {
-            self.advance_plain(self.load.step_time)?;
-            self.load_stepped = true;
+        if !self.plant.load_stepped && self.plant.load.step_time <= t_end {
+            self.advance_plain(self.plant.load.step_time)?;
+            self.plant.load_stepped = true;
             self.integrator.system_changed();
         }
         self.advance_plain(t_end)
@@ -205,24 +219,17 @@ impl Drivetrain {
 
     pub fn outputs(&self) -> DrivetrainOutputs {
         let y = self.integrator.state_at_time();
-        let sys = DrivetrainSystem {
-            gear: GearSystem::with_modes(
-                &self.model,
-                TorqueRamp::constant(Torques::ZERO),
-                self.modes,
-            ),
-            motor: self.motor,
-            load: self.load,
-            load_stepped: self.load_stepped,
-        };
-        let torques = sys.shaft_torques(&y);
+        let torques = self.plant.system().shaft_torques(&y);
         let t = self.time();
         DrivetrainOutputs {
             time: t,
             motor_speed: y[MOTOR + 1],
             load_speed: y[LOAD + 1],
             torques,
-            gear: self.model.outputs_in(self.modes, t, gear_part(&y), torques),
+            gear: self
+                .plant
+                .model
+                .outputs_in(self.plant.modes, t, gear_part(&y), torques),
         }
     }
 }
