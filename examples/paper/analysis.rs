@@ -82,10 +82,10 @@ pub fn derivative(signal: &[f64], step: f64) -> Vec<f64> {
     let n = signal.len();
     let mut rate = vec![0.0; n];
     if n < 5 {
-        for i in 0..n {
+        for (i, r) in rate.iter_mut().enumerate() {
             let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
             if b > a {
-                rate[i] = (signal[b] - signal[a]) / ((b - a) as f64 * step);
+                *r = (signal[b] - signal[a]) / ((b - a) as f64 * step);
             }
         }
         return rate;
@@ -135,7 +135,7 @@ pub fn amplitude_spectrum(signal: &[f64], step: f64) -> Spectrum {
     let amplitude = (0..bins)
         .map(|k| {
             // The Nyquist bin (even n) and the mean have no mirror image to fold in.
-            let fold = if k == 0 || (n % 2 == 0 && k == n / 2) {
+            let fold = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                 1.0
             } else {
                 2.0

@@ -16,6 +16,8 @@ use std::path::Path;
 pub(crate) type Panel<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 type Area<'b> = DrawingArea<BitMapBackend<'b>, Shift>;
+/// How one axis writes its tick labels.
+type TickFormat = Box<dyn Fn(&f64) -> String>;
 pub(crate) type Outcome = Result<(), Box<dyn Error>>;
 
 pub(crate) const FONT: &str = "sans-serif";
@@ -110,7 +112,7 @@ pub(crate) fn linear_panel<'a, 'b>(
         sx.end - sx.start,
         sy.end - sy.start,
     ];
-    let formats: [Box<dyn Fn(&f64) -> String>; 4] = [
+    let formats: [TickFormat; 4] = [
         Box::new(move |v| tick(*v, spans[0])),
         Box::new(move |v| tick(*v, spans[1])),
         Box::new(move |v| tick(*v, spans[2])),

@@ -115,7 +115,7 @@ pub fn segments(n: usize, directions: &[Direction], segments: usize) -> Vec<Segm
 /// Mesh period 2 pi / (z_p Omega) at the nominal speed of `case` (s).
 pub fn mesh_period(case: &Case) -> Result<f64, String> {
     let speed = case.params.speed;
-    if !(speed > 0.0) {
+    if speed.is_nan() || speed <= 0.0 {
         return Err(format!(
             "the nominal speed must be > 0 to define mesh-period windows, got {speed} rad/s"
         ));

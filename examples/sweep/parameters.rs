@@ -11,19 +11,10 @@ use serde_json::Value;
 use std::f64::consts::PI;
 
 /// One case of a sweep: the model's parameters and the torque inputs.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Case {
     pub params: Params,
     pub torques: Torques,
-}
-
-impl Default for Case {
-    fn default() -> Self {
-        Case {
-            params: Params::default(),
-            torques: Torques::default(),
-        }
-    }
 }
 
 impl Case {

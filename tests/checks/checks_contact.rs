@@ -216,10 +216,9 @@ fn no_tension_modes_agree_with_the_sign_of_the_contact_force() {
                 .count();
             let modes = sim.modes();
             let m = sim.model().meshes(t, &sim.state(), modes);
-            for i in 0..2 {
-                let kv = m.kelvin_voigt[i];
+            for (&kv, mode) in m.kelvin_voigt.iter().zip(modes) {
                 let tol = 1e-9 * f_st;
-                match modes[i] {
+                match mode {
                     ContactMode::Drive => assert!(kv >= -tol, "{rpm} rpm, t = {t}: {kv} N"),
                     ContactMode::DriveReleased => {
                         assert!(kv <= tol, "{rpm} rpm, t = {t}: released at {kv} N")

@@ -27,13 +27,14 @@ fn mean_state(p: Params, t_settle: f64, what: &str) {
             delta[i] += o.mesh[i].deflection / n as f64;
             force[i] += o.mesh[i].force / n as f64;
         }
-        for c in 0..12 {
-            coords[c] += o.coordinates[c] / n as f64;
+        for (c, x) in coords.iter_mut().zip(&o.coordinates) {
+            *c += x / n as f64;
         }
-        for i in 0..2 {
-            reaction[0][i] += o.bearings.pinion_fy[i] / n as f64;
-            reaction[1][i] += o.bearings.gear_fy[i] / n as f64;
-            reaction[2][i] += o.bearings.gear_fz[i] / n as f64;
+        let b = &o.bearings;
+        for (sum, of) in reaction.iter_mut().zip([b.pinion_fy, b.gear_fy, b.gear_fz]) {
+            for (s, x) in sum.iter_mut().zip(of) {
+                *s += x / n as f64;
+            }
         }
     }
     let o = sim.outputs();

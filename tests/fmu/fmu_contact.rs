@@ -111,7 +111,7 @@ fn forces_converge_through_contact_loss_for_every_law() {
                     })
                     .fold(0.0, f64::max);
                 row += &format!(" {worst:.1e} |");
-                if !(worst <= LIMIT) {
+                if worst.is_nan() || worst > LIMIT {
                     failures.push(format!(
                         "{law_name}, {}, h = {h}: {worst:e} F_st",
                         case.name

@@ -16,9 +16,12 @@ use std::f64::consts::PI;
 const NX: usize = 24;
 const NI: usize = 6;
 
+/// One derivative's dependencies: state positions and input names.
+type Dependencies = (Vec<usize>, Vec<String>);
+
 /// The 24 states of the description in state order (ModelStructure/Derivatives), and for
-/// each derivative its dependencies as state positions and input names.
-fn structure(import: &Fmi2Import) -> (Vec<String>, Vec<(Vec<usize>, Vec<String>)>) {
+/// each derivative its dependencies.
+fn structure(import: &Fmi2Import) -> (Vec<String>, Vec<Dependencies>) {
     let md = import.model_description();
     let vars = &md.model_variables.variables;
     let state_of = |index: u32| match &vars[index as usize - 1].elem {
@@ -367,10 +370,10 @@ fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
         if me_events.len() != cs_events.len() {
             failures.push(format!("{name}: events {me_events:?} vs {cs_events:?}"));
         }
-        if !(worst_shift <= H) {
+        if worst_shift.is_nan() || worst_shift > H {
             failures.push(format!("{name}: switching times {shifts:?}"));
         }
-        if !(worst <= 1e-3) {
+        if worst.is_nan() || worst > 1e-3 {
             failures.push(format!("{name}: forces {worst:e} F_st apart"));
         }
     }

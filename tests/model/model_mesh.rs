@@ -319,8 +319,8 @@ fn forces_of_the_right_hand_side_are_the_reported_ones_bit_for_bit() {
                 {
                     let forces = m.mesh_forces(modes, t, &y);
                     let o = m.outputs_in(modes, t, &y, tq);
-                    for i in 0..2 {
-                        assert_eq!(forces[i].to_bits(), o.mesh[i].force.to_bits());
+                    for (force, mesh) in forces.iter().zip(&o.mesh) {
+                        assert_eq!(force.to_bits(), mesh.force.to_bits());
                     }
                     // The pinion half's rotation: its acceleration is the mesh torque of
                     // that force (plus the motor's), so a different force would show.

@@ -42,11 +42,11 @@ fn a_step_the_solver_cannot_finish_is_discarded() {
             OK
         );
         assert!(
-            last >= 1e-6 && last < 1e-6 + 1e-2,
+            (1e-6..1e-6 + 1e-2).contains(&last),
             "last successful time {last}"
         );
         assert_eq!(terminated, 1);
-        assert_eq!(get_real(&raw, c, "pinion.w").is_finite(), true);
+        assert!(get_real(&raw, c, "pinion.w").is_finite());
         assert_eq!(b.fmi2DoStep(c, last, 1e-4, 1), ERROR);
         assert_eq!(
             one_error(&raw),

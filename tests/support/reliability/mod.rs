@@ -11,6 +11,8 @@ pub mod fmi3_states;
 pub mod fmi3_steps;
 pub mod fmi3_values;
 pub mod host;
+// Its own copy of the decoder: the fuzz target builds this harness without fmu.rs.
+#[allow(clippy::duplicate_mod)]
 #[path = "../logger.rs"]
 pub mod logger;
 pub mod me_calls;
