@@ -255,7 +255,8 @@ impl GearModel {
             // A new contact: it pushes when its Kelvin-Voigt force does.
             let entering = ContactMode::in_contact(side, false);
             let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
-            (kv * f64::from(side)).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            let push = kv * f64::from(side);
+            push.is_nan() || push <= 0.0
         } else if bit(SWITCH_PUSH) {
             // Same side: the force's sign changed; pushing is rising on the drive side.
             up(SWITCH_PUSH) != (side > 0)
