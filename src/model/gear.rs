@@ -39,76 +39,67 @@ impl TorqueRamp {
     }
 }
 
-/// Coefficients of one helix's mesh.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct HelixCoeffs {
-    /// s_i sin(beta): axial part of the normal deflection.
-    pub(super) ssb: f64,
-    /// Mean and amplitude of the transmission error.
-    pub(super) e_m: f64,
-    pub(super) e_a: f64,
-    /// Stiffness phase phi_k,i, and its sine and cosine.
-    pub(super) phi_k: f64,
-    pub(super) sin_k: f64,
-    pub(super) cos_k: f64,
-    /// sin and cos of the transmission-error phase phi_e,i.
-    pub(super) sin_e: f64,
-    pub(super) cos_e: f64,
-    /// Axial accelerations per newton of normal mesh force: pinion half -s_i sin(beta) /
-    /// m_pi, gear half +s_i sin(beta) / m_gi.
-    pub(super) a_pz: f64,
-    pub(super) a_gz: f64,
+/// Declares a struct of coefficients, each field visible to the model's modules. A line
+/// gives fields of one type; its doc comment goes to the first of them.
+macro_rules! coefficients {
+    ($(#[$attr:meta])* $name:ident {
+        $($(#[$doc:meta])* $first:ident $(, $rest:ident)*: $ty:ty;)*
+    }) => {
+        $(#[$attr])*
+        #[derive(Clone, Copy, Debug)]
+        pub(super) struct $name {
+            $($(#[$doc])* pub(super) $first: $ty, $(pub(super) $rest: $ty,)*)*
+        }
+    };
 }
 
-/// Every coefficient of the right-hand side, per unit mass or inertia.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Coeffs {
-    pub(super) rb: f64,
-    pub(super) rb_g: f64,
-    pub(super) cos_b: f64,
-    pub(super) b_n: f64,
-    pub(super) k_mn: f64,
-    pub(super) k_ma: f64,
-    /// 4 zeta_m^2 m_e: c_i = sqrt(cm k_i).
-    pub(super) cm: f64,
-    /// 2 zeta_m sqrt(K_mn m_e): c_i when the stiffness is constant.
-    pub(super) c0: f64,
-    pub(super) z_p: f64,
-    pub(super) w_h: f64,
-    pub(super) time_phase: bool,
-    /// Some e_a,i != 0: the transmission error needs sin and cos of the phase.
-    pub(super) te: bool,
-    /// K_ma != 0: the stiffness (and with it the damping) varies.
-    pub(super) varying_k: bool,
-    pub(super) contact_law: ContactLaw,
-    pub(super) torsional_only: bool,
-    pub(super) helix: [HelixCoeffs; 2],
-    /// Accelerations per newton of normal mesh force: pinion y (-cos b / m_pi), pinion
-    /// rotation (-cos b r_b / J_pi), gear y (+cos b / m_gi), gear rotation
-    /// (+cos b R_b / J_gi).
-    pub(super) a_py: f64,
-    pub(super) a_pth: f64,
-    pub(super) a_gy: f64,
-    pub(super) a_gth: f64,
-    /// Supports and couplings over the mass (or inertia) of the half they act on.
-    pub(super) kpy: f64,
-    pub(super) cpy: f64,
-    pub(super) kgy: f64,
-    pub(super) cgy: f64,
-    pub(super) kpz: f64,
-    pub(super) cpz: f64,
-    pub(super) kgz: f64,
-    pub(super) cgz: f64,
-    pub(super) kplr: f64,
-    pub(super) cplr: f64,
-    pub(super) kglr: f64,
-    pub(super) cglr: f64,
-    pub(super) kpt: f64,
-    pub(super) kgt: f64,
-    /// 1 / (2 J_pi) and -1 / (2 J_gi): angular accelerations per N m of motor and load.
-    pub(super) tp: f64,
-    pub(super) tg: f64,
-    pub(super) g: f64,
+coefficients! {
+    /// Coefficients of one helix's mesh.
+    HelixCoeffs {
+        /// s_i sin(beta): axial part of the normal deflection.
+        ssb: f64;
+        /// Mean and amplitude of the transmission error.
+        e_m, e_a: f64;
+        /// Stiffness phase phi_k,i, and its sine and cosine.
+        phi_k, sin_k, cos_k: f64;
+        /// sin and cos of the transmission-error phase phi_e,i.
+        sin_e, cos_e: f64;
+        /// Axial accelerations per newton of normal mesh force: pinion half -s_i sin(beta) /
+        /// m_pi, gear half +s_i sin(beta) / m_gi.
+        a_pz, a_gz: f64;
+    }
+}
+
+coefficients! {
+    /// Every coefficient of the right-hand side, per unit mass or inertia.
+    Coeffs {
+        rb, rb_g, cos_b, b_n, k_mn, k_ma: f64;
+        /// 4 zeta_m^2 m_e: c_i = sqrt(cm k_i).
+        cm: f64;
+        /// 2 zeta_m sqrt(K_mn m_e): c_i when the stiffness is constant.
+        c0: f64;
+        z_p, w_h: f64;
+        time_phase: bool;
+        /// Some e_a,i != 0: the transmission error needs sin and cos of the phase.
+        te: bool;
+        /// K_ma != 0: the stiffness (and with it the damping) varies.
+        varying_k: bool;
+        contact_law: ContactLaw;
+        torsional_only: bool;
+        helix: [HelixCoeffs; 2];
+        /// Accelerations per newton of normal mesh force: pinion y (-cos b / m_pi), pinion
+        /// rotation (-cos b r_b / J_pi), gear y (+cos b / m_gi), gear rotation
+        /// (+cos b R_b / J_gi).
+        a_py, a_pth, a_gy, a_gth: f64;
+        /// Supports and couplings over the mass (or inertia) of the half they act on.
+        kpy, cpy, kgy, cgy: f64;
+        kpz, cpz, kgz, cgz: f64;
+        kplr, cplr, kglr, cglr: f64;
+        kpt, kgt: f64;
+        /// 1 / (2 J_pi) and -1 / (2 J_gi): angular accelerations per N m of motor and load.
+        tp, tg: f64;
+        g: f64;
+    }
 }
 
 /// The model: parameters, geometry and every coefficient, derived once.
@@ -151,6 +142,15 @@ impl GearModel {
                 a_gz: ssb / mg,
             }
         };
+        // A support's stiffness and damping over the mass of its half; the damping from
+        // its ratio, c = 2 xi m w_n (docs/model.md section 4).
+        let support = |k: f64, xi: f64, m: f64| (k / m, 2.0 * xi * wn);
+        let (kpy, cpy) = support(p.k_py, p.xi_py, mp);
+        let (kgy, cgy) = support(p.k_gy, p.xi_gy, mg);
+        let (kpz, cpz) = support(p.k_pz, p.xi_pz, mp);
+        let (kgz, cgz) = support(p.k_gz, p.xi_gz, mg);
+        let (kplr, cplr) = support(p.k_plr, p.xi_plr, mp);
+        let (kglr, cglr) = support(p.k_glr, p.xi_glr, mg);
         let coeffs = Coeffs {
             rb: geo.rb_pinion,
             rb_g: geo.rb_gear,
@@ -175,18 +175,18 @@ impl GearModel {
             a_pth: -cb * geo.rb_pinion / jp,
             a_gy: cb / mg,
             a_gth: cb * geo.rb_gear / jg,
-            kpy: p.k_py / mp,
-            cpy: 2.0 * p.xi_py * wn,
-            kgy: p.k_gy / mg,
-            cgy: 2.0 * p.xi_gy * wn,
-            kpz: p.k_pz / mp,
-            cpz: 2.0 * p.xi_pz * wn,
-            kgz: p.k_gz / mg,
-            cgz: 2.0 * p.xi_gz * wn,
-            kplr: p.k_plr / mp,
-            cplr: 2.0 * p.xi_plr * wn,
-            kglr: p.k_glr / mg,
-            cglr: 2.0 * p.xi_glr * wn,
+            kpy,
+            cpy,
+            kgy,
+            cgy,
+            kpz,
+            cpz,
+            kgz,
+            cgz,
+            kplr,
+            cplr,
+            kglr,
+            cglr,
             kpt: p.k_pt / jp,
             kgt: p.k_gt / jg,
             tp: 0.5 / jp,
