@@ -7,6 +7,7 @@ use super::machine::{Interface, ModelState, Status};
 use super::model_exchange::DiscreteUpdate;
 use super::table::{self, Kind};
 use super::values;
+use crate::model::{GearSystem, TorqueRamp};
 
 impl Run {
     /// fmi3EnterEventMode: Model Exchange at an event of the importer's solver; a
@@ -73,9 +74,9 @@ impl Run {
             outputs.push(output);
         }
         let now = self.now()?;
-        let rates = now
-            .model
-            .output_rates(now.modes, now.t, &now.x, now.torques);
+        let system =
+            GearSystem::with_modes(now.model, TorqueRamp::constant(now.torques), now.modes);
+        let rates = system.output_rates(now.t, &now.x);
         for (value, output) in out.iter_mut().zip(outputs) {
             *value = values::output(&rates, output);
         }

@@ -2,18 +2,19 @@
 //! "Output derivatives"): what an FMI 3.0 master extrapolates the outputs with between
 //! communication points.
 
-use super::mesh::{ContactModes, Meshes, HAND};
+use super::mesh::{Meshes, HAND};
 use super::outputs::HelixOutputs;
-use super::{GearModel, Outputs, Torques, N_STATES};
+use super::{GearSystem, Outputs, N_STATES};
 
 /// The half-width of the central difference of the mesh quantities, in units of the
 /// shortest time scale of the model (1 / max(w_n, w_h)): their truncation error is about
 /// (1e-4)^2 / 6 relative, their rounding error about 1e-16 / 1e-4 relative to the value.
 const MESH_DIFFERENCE: f64 = 1e-4;
 
-impl GearModel {
-    /// d/dt of every output of `outputs_in` in the held contact `modes` under constant
-    /// `torques`, as an `Outputs` of rates (`time` is 1, the static force and the contact
+impl GearSystem<'_> {
+    /// d/dt of every output of `GearModel::outputs_in` along this system's solution through
+    /// `y` at `t`: in its held contact modes, under the torques of its inputs at `t` held
+    /// constant, as an `Outputs` of rates (`time` is 1, the static force and the contact
     /// states 0).
     ///
     /// Every output but the mesh quantities is linear in the state (coordinates,
@@ -23,31 +24,26 @@ impl GearModel {
     /// angles: their rate is the central difference of the mesh along the tangent of
     /// the solution, (M(t + h, y + h y') - M(t - h, y - h y')) / 2h, smooth within one
     /// mode.
-    pub fn output_rates(
-        &self,
-        modes: ContactModes,
-        t: f64,
-        y: &[f64; N_STATES],
-        torques: Torques,
-    ) -> Outputs {
+    pub fn output_rates(&self, t: f64, y: &[f64; N_STATES]) -> Outputs {
+        let (model, modes, torques) = (self.model, self.modes, self.inputs.at(t));
         let mut dy = [0.0; N_STATES];
-        self.rhs_in(modes, t, y, torques, &mut dy);
+        model.rhs_in(modes, t, y, torques, &mut dy);
         // The linear outputs of the derivative are the derivatives of the linear outputs;
         // the mesh fields computed here from `dy` are meaningless and replaced below.
-        let mut rates = self.outputs_in(modes, t, &dy, torques);
-        let geo = self.geometry();
+        let mut rates = model.outputs_in(modes, t, &dy, torques);
+        let geo = model.geometry();
         let h = MESH_DIFFERENCE / geo.w_n.max(geo.w_h);
         let along = |s: f64| -> Meshes {
             let mut z = *y;
             for (z, d) in z.iter_mut().zip(&dy) {
                 *z += s * d;
             }
-            self.meshes(t + s, &z, modes)
+            model.meshes(t + s, &z, modes)
         };
         let (ahead, behind) = (along(h), along(-h));
         let rate = |a: [f64; 2], b: [f64; 2], i: usize| (a[i] - b[i]) / (2.0 * h);
-        let f_st = self.static_force(torques);
-        let (cos_b, sin_b) = (self.params().beta.cos(), self.params().beta.sin());
+        let f_st = model.static_force(torques);
+        let (cos_b, sin_b) = (model.params().beta.cos(), model.params().beta.sin());
         for (i, out) in rates.mesh.iter_mut().enumerate() {
             let force = rate(ahead.force, behind.force, i);
             *out = HelixOutputs {
