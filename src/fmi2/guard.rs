@@ -60,16 +60,14 @@ type LogFunction = unsafe extern "C" fn(
 impl fmi::LogCallback for LogFunction {
     unsafe fn send(self, environment: fmi2ComponentEnvironment, entry: fmi::LogEntry) {
         // The message goes as data behind "%s": a '%' in it is never a conversion.
-        let (name, category) = (entry.instance_name.as_ptr(), entry.category.as_ptr());
-        let message = entry.message.as_ptr();
         unsafe {
             self(
                 environment,
-                name,
+                entry.instance_name.as_ptr(),
                 status(entry.status),
-                category,
+                entry.category.as_ptr(),
                 c"%s".as_ptr(),
-                message,
+                entry.message.as_ptr(),
             )
         };
     }
