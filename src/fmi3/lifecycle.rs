@@ -26,6 +26,24 @@ struct Request {
     intermediate_update: fmi3IntermediateUpdateCallback,
 }
 
+impl Request {
+    /// What every instantiation is given (the instance's name, the instantiation token,
+    /// the resource path; logging, the logger); the rest as for Model Exchange.
+    fn new(names: (fmi3String, fmi3String, fmi3String), logging_on: bool, logger: Logger) -> Self {
+        let (name, token, resource_path) = names;
+        Request {
+            name,
+            token,
+            resource_path,
+            logging_on,
+            interface: Interface::ModelExchange,
+            step_options: StepOptions::default(),
+            logger,
+            intermediate_update: None,
+        }
+    }
+}
+
 /// The instance of `r`, or NULL with the reason sent to the host's logger.
 ///
 /// # Safety
@@ -52,10 +70,7 @@ unsafe fn instantiate(function: &str, r: Request) -> fmi3Instance {
             let path = unsafe { CStr::from_ptr(r.resource_path) };
             PathBuf::from(path.to_string_lossy().into_owned())
         });
-        let logger = Box::new(Logger {
-            callback: r.logger.callback,
-            environment: r.logger.environment,
-        });
+        let logger = Box::new(r.logger);
         let host = Host::new(name, resource_dir, logger, r.logging_on).fmi3(r.step_options);
         let note = match &host.resource_dir {
             Some(dir) => format!("resources in {}", dir.display()),
@@ -99,20 +114,10 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let request = Request {
-        name: instance_name,
-        token: instantiation_token,
-        resource_path,
-        logging_on,
-        interface: Interface::ModelExchange,
-        step_options: StepOptions::default(),
-        logger: Logger {
-            callback: log_message,
-            environment: instance_environment,
-        },
-        intermediate_update: None,
-    };
-    unsafe { instantiate("fmi3InstantiateModelExchange", request) }
+    let names = (instance_name, instantiation_token, resource_path);
+    let logger = Logger::new(log_message, instance_environment);
+    let r = Request::new(names, logging_on, logger);
+    unsafe { instantiate("fmi3InstantiateModelExchange", r) }
 }
 
 /// `requiredIntermediateVariables` are accepted: every variable may be read inside the
@@ -132,21 +137,17 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: fmi3LogMessageCallback,
     intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
+    let names = (instance_name, instantiation_token, resource_path);
+    let logger = Logger::new(log_message, instance_environment);
+    let r = Request::new(names, logging_on, logger);
     let request = Request {
-        name: instance_name,
-        token: instantiation_token,
-        resource_path,
-        logging_on,
         interface: Interface::CoSimulation,
         step_options: StepOptions {
             event_mode_used,
             early_return_allowed,
         },
-        logger: Logger {
-            callback: log_message,
-            environment: instance_environment,
-        },
         intermediate_update,
+        ..r
     };
     unsafe { instantiate("fmi3InstantiateCoSimulation", request) }
 }
@@ -165,10 +166,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lock_preemption: fmi3LockPreemptionCallback,
     _unlock_preemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    let logger = Logger {
-        callback: log_message,
-        environment: instance_environment,
-    };
+    let logger = Logger::new(log_message, instance_environment);
     let name = match instance_name.is_null() {
         true => c"",
         false => unsafe { CStr::from_ptr(instance_name) },
@@ -225,54 +223,27 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     }
 }
 
-/// Builds the simulation; Co-Simulation with event mode used starts in eventMode, else in
-/// stepMode; Model Exchange in eventMode.
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_result(c, "fmi3ExitInitializationMode", INIT, |instance| {
-            let event_mode = instance.host.step_options.event_mode_used;
-            instance.run.exit_initialization_into(event_mode)
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_result(c, "fmi3EnterEventMode", ENTER_EVENT, |instance| {
-            let event_mode_used = instance.host.step_options.event_mode_used;
-            instance.run.enter_event_mode_3(event_mode_used)
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3EnterStepMode", EVENT, |instance| {
-            instance.run.enter_step_mode();
-            Status::Ok
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3Terminate", TERMINATE, |instance| {
-            instance.run.terminate();
-            Status::Ok
-        })
-    }
-}
-
-#[cfg_attr(feature = "gear-fmu", no_mangle)]
-pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        with_instance(c, "fmi3Reset", ANY_BUT_FATAL, |instance| {
-            instance.reset();
-            Status::Ok
-        })
-    }
+fmi::instance_calls! { fmi3Instance => fmi3Status;
+    /// Builds the simulation; Co-Simulation with event mode used starts in eventMode, else
+    /// in stepMode; Model Exchange in eventMode.
+    fmi3ExitInitializationMode(INIT) => with_result(|instance| {
+        let event_mode = instance.host.step_options.event_mode_used;
+        instance.run.exit_initialization_into(event_mode)
+    });
+    fmi3EnterEventMode(ENTER_EVENT) => with_result(|instance| {
+        let event_mode_used = instance.host.step_options.event_mode_used;
+        instance.run.enter_event_mode_3(event_mode_used)
+    });
+    fmi3EnterStepMode(EVENT) => with_instance(|instance| {
+        instance.run.enter_step_mode();
+        Status::Ok
+    });
+    fmi3Terminate(TERMINATE) => with_instance(|instance| {
+        instance.run.terminate();
+        Status::Ok
+    });
+    fmi3Reset(ANY_BUT_FATAL) => with_instance(|instance| {
+        instance.reset();
+        Status::Ok
+    });
 }
