@@ -14,19 +14,17 @@ use super::table::{part_bit, Part, N_BOOLEAN, N_INTEGER, N_REAL};
 use super::values;
 use crate::model::{Geometry, Outputs, Torques, N_STATES};
 
-// Each family's values in a power of two of slots, so that a slot read masks instead of
-// checking bounds: the getters' loop reads every output at every step.
+// The Reals in a power of two of slots, so that a slot read masks instead of checking
+// bounds: the getters' loop reads every output at every step.
 const REAL_CAPACITY: usize = N_REAL.next_power_of_two();
-const INTEGER_CAPACITY: usize = N_INTEGER.next_power_of_two();
-const BOOLEAN_CAPACITY: usize = N_BOOLEAN.next_power_of_two();
 
 #[derive(Clone)]
 pub struct Cache {
     /// The filled parts, as `table::part_bit`s.
     filled: u32,
     pub real: [f64; REAL_CAPACITY],
-    pub integer: [i32; INTEGER_CAPACITY],
-    pub boolean: [bool; BOOLEAN_CAPACITY],
+    pub integer: [i32; N_INTEGER],
+    pub boolean: [bool; N_BOOLEAN],
 }
 
 impl Default for Cache {
@@ -35,8 +33,8 @@ impl Default for Cache {
         Cache {
             filled: 0,
             real: [0.0; REAL_CAPACITY],
-            integer: [0; INTEGER_CAPACITY],
-            boolean: [false; BOOLEAN_CAPACITY],
+            integer: [0; N_INTEGER],
+            boolean: [false; N_BOOLEAN],
         }
     }
 }
@@ -49,12 +47,12 @@ impl Cache {
 
     #[inline(always)]
     pub fn integer_at(&self, slot: usize) -> i32 {
-        self.integer[slot % INTEGER_CAPACITY]
+        self.integer[slot]
     }
 
     #[inline(always)]
     pub fn boolean_at(&self, slot: usize) -> bool {
-        self.boolean[slot % BOOLEAN_CAPACITY]
+        self.boolean[slot]
     }
 
     pub fn has(&self, part: Part) -> bool {
