@@ -184,7 +184,7 @@ impl Simulation {
             self.integrator.serve_to(&mut sys, t_end, &mut |_, _| {})
         };
         self.integrator.set_stop_at_switch(false);
-        self.modes = sys.modes;
+        self.modes = sys.modes();
         let events = sys.changes;
         result.map_err(|e| SimError::Solver {
             last_time: self.integrator.time(),

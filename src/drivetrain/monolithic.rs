@@ -65,7 +65,7 @@ impl OdeSystem<N_DRIVETRAIN> for DrivetrainSystem<'_> {
             .expect("the gear's derivatives");
         self.gear
             .model
-            .rhs_in(self.gear.modes, t, gear_y, torques, gear_dy);
+            .rhs_in(self.gear.modes(), t, gear_y, torques, gear_dy);
         let motor_y = [y[MOTOR], y[MOTOR + 1]];
         let load_y = [y[LOAD], y[LOAD + 1]];
         let m = MotorSystem::derivatives(&self.motor, &motor_y, w_p, torques.motor);
@@ -189,7 +189,7 @@ impl Drivetrain {
             load_stepped: self.load_stepped,
         };
         let result = self.integrator.advance_to(&mut sys, t_end, &mut |_, _| {});
-        self.modes = sys.gear.modes;
+        self.modes = sys.gear.modes();
         result
     }
 

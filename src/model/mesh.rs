@@ -2,7 +2,7 @@
 //! deflection and force that the right-hand side, the outputs and the switching functions
 //! (`modes.rs`) all use.
 
-use super::modes::branch;
+use super::modes::Branches;
 pub use super::modes::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
@@ -97,6 +97,12 @@ impl GearModel {
     /// transmission error), a `sqrt` only when the stiffness varies, no division.
     #[inline(always)]
     pub fn meshes(&self, t: f64, y: &[f64; N_STATES], modes: ContactModes) -> Meshes {
+        self.meshes_in(t, y, &self.branches(modes))
+    }
+
+    /// `meshes` with the modes' branches `b` (`branches`).
+    #[inline(always)]
+    pub(super) fn meshes_in(&self, t: f64, y: &[f64; N_STATES], b: &Branches) -> Meshes {
         let c = &self.coeffs;
         let (k, e, de) = self.excitations(t, y);
         let damping = if c.varying_k {
@@ -105,13 +111,9 @@ impl GearModel {
             [c.c0; 2]
         };
         let (u, delta, rate) = self.deflections_with(y, e, de);
-        let b = [
-            branch(c.contact_law, modes[0], c.b_n),
-            branch(c.contact_law, modes[1], c.b_n),
-        ];
-        let f = lanes(|j| b[j].spring * (delta[j] - b[j].offset));
+        let f = lanes(|j| b.spring[j] * (delta[j] - b.offset[j]));
         let kelvin_voigt = lanes(|j| k[j] * f[j] + damping[j] * rate[j]);
-        let force = lanes(|j| b[j].active * kelvin_voigt[j]);
+        let force = lanes(|j| b.active[j] * kelvin_voigt[j]);
         Meshes {
             k,
             c: damping,

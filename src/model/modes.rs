@@ -137,6 +137,30 @@ pub(super) fn branch(law: ContactLaw, mode: ContactMode, b_n: f64) -> Branch {
     }
 }
 
+/// The branches of both helices' modes as lanes (lane j = helix j), for the right-hand
+/// side: a step evaluates it six times in modes that stay fixed, so `GearSystem` keeps
+/// them with its modes instead of matching on the modes in every evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Branches {
+    pub(super) offset: [f64; 2],
+    pub(super) spring: [f64; 2],
+    pub(super) active: [f64; 2],
+}
+
+impl GearModel {
+    /// The branches of `modes` (`branch` of each helix).
+    #[inline(always)]
+    pub(super) fn branches(&self, modes: ContactModes) -> Branches {
+        let c = &self.coeffs;
+        let b = modes.map(|m| branch(c.contact_law, m, c.b_n));
+        Branches {
+            offset: [b[0].offset, b[1].offset],
+            spring: [b[0].spring, b[1].spring],
+            active: [b[0].active, b[1].active],
+        }
+    }
+}
+
 /// Switching functions per helix: index `SWITCHES_PER_HELIX * i + k` with k one of these.
 pub const SWITCHES_PER_HELIX: usize = 3;
 /// delta_i - b_n: crosses at drive-side impact and separation.

@@ -11,6 +11,7 @@ use super::mesh::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
 };
+use super::modes::Branches;
 use super::trig::lanes;
 use super::{ContactLaw, GearModel, TorqueRamp, Torques, GEAR, N_DOF, N_STATES, PINION};
 use crate::solver::{Event, OdeSystem};
@@ -33,8 +34,21 @@ impl GearModel {
         torques: Torques,
         dy: &mut [f64; N_STATES],
     ) {
+        self.rhs_with(&self.branches(modes), t, y, torques, dy)
+    }
+
+    /// `rhs_in` with the modes' branches `b` (`branches`).
+    #[inline(always)]
+    fn rhs_with(
+        &self,
+        b: &Branches,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Torques,
+        dy: &mut [f64; N_STATES],
+    ) {
         let c = &self.coeffs;
-        let f = self.mesh_forces(modes, t, y);
+        let f = self.meshes_in(t, y, b).force;
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let tp = c.tp * torques.motor;
@@ -118,7 +132,9 @@ pub struct ModeChange {
 pub struct GearSystem<'a> {
     pub model: &'a GearModel,
     pub inputs: TorqueRamp,
-    pub modes: ContactModes,
+    /// Private, so that `branches` always belongs to it (`modes()`).
+    modes: ContactModes,
+    branches: Branches,
     /// The mode changes since this system was made, in order.
     pub changes: Vec<ModeChange>,
 }
@@ -134,8 +150,14 @@ impl<'a> GearSystem<'a> {
             model,
             inputs,
             modes,
+            branches: model.branches(modes),
             changes: Vec::new(),
         }
+    }
+
+    /// The contact modes the system is in.
+    pub fn modes(&self) -> ContactModes {
+        self.modes
     }
 }
 
@@ -145,7 +167,8 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     /// Inlined into the integrator's stages, so that its AVX variant covers it too.
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
-        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dydt)
+        self.model
+            .rhs_with(&self.branches, t, y, self.inputs.at(t), dydt)
     }
 
     #[inline]
@@ -198,6 +221,7 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
             let to = self.model.next_mode(i, from, crossed, rising, t, y);
             if to != from {
                 self.modes[i] = to;
+                self.branches = self.model.branches(self.modes);
                 self.changes.push(ModeChange {
                     time: t,
                     helix: i,
