@@ -279,7 +279,8 @@ impl GearModel {
             // A new contact: it pushes when its Kelvin-Voigt force does.
             let entering = ContactMode::in_contact(side, false);
             let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
-            !(kv * f64::from(side) > 0.0)
+            // Released unless it pushes (NaN too).
+            (kv * f64::from(side)).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
         } else if bit(SWITCH_PUSH) {
             // Same side: the force's sign changed; pushing is rising on the drive side.
             up(SWITCH_PUSH) != (side > 0)

@@ -183,10 +183,10 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
         let rate = self
             .model
             .switching_functions_and_rates(t, y, self.modes, g);
-        for i in 0..2 {
+        for (i, r) in rate.into_iter().enumerate() {
             let base = SWITCHES_PER_HELIX * i;
-            rates[base + SWITCH_DRIVE] = rate[i];
-            rates[base + SWITCH_BACK] = rate[i];
+            rates[base + SWITCH_DRIVE] = r;
+            rates[base + SWITCH_BACK] = r;
             rates[base + SWITCH_PUSH] = f64::NAN;
         }
     }

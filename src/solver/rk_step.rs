@@ -87,10 +87,7 @@ impl<const N: usize> Integrator<N> {
         if self.settings.h_max > 0.0 {
             h0 = h0.min(self.settings.h_max);
         }
-        let mut y1 = [0.0; N];
-        for i in 0..N {
-            y1[i] = self.y[i] + h0 * self.f[i];
-        }
+        let y1: [f64; N] = std::array::from_fn(|i| self.y[i] + h0 * self.f[i]);
         let mut f1 = [0.0; N];
         sys.rhs(self.t + h0, &y1, &mut f1);
         self.stats.rhs_evals += 1;
