@@ -11,6 +11,8 @@
 //! - [`fmi2`]: the `extern "C"` FMI 2.0 functions; translates and checks, then calls
 //!   [`fmi`].
 //! - [`resource_uri`]: the resource-location URI as a Unix or Windows path.
+//! - `pair`: two f64 lanes as one SSE2 register, for the model's right-hand side (its
+//!   intrinsics are the `unsafe` kept out of [`model`]).
 
 pub mod codec;
 #[cfg(feature = "drivetrain")]
@@ -21,6 +23,7 @@ pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod model;
+mod pair;
 pub mod resource_uri;
 pub mod simulation;
 pub mod solver;

@@ -12,8 +12,8 @@ use super::mesh::{
     SWITCH_PUSH,
 };
 use super::modes::Branches;
-use super::trig::lanes;
 use super::{ContactLaw, GearModel, TorqueRamp, Torques, GEAR, N_DOF, N_STATES, PINION};
+use crate::pair::Pair;
 use crate::solver::{Event, OdeSystem};
 
 impl GearModel {
@@ -48,63 +48,59 @@ impl GearModel {
         dy: &mut [f64; N_STATES],
     ) {
         let c = &self.coeffs;
-        let f = self.meshes_in(t, y, b).force;
+        let f = Pair::from_array(self.meshes_in(t, y, b).force);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
-        let tp = c.tp * torques.motor;
-        let tg = c.tg * torques.load;
         let h = &c.helix;
         let (p, g) = (PINION, GEAR);
-        // Lane j is helix j, its partner half 1 - j; two-lane statements the compiler packs
-        // into SSE2 pairs (each lane the same operations as one helix written alone).
-        let mut store = |base: [usize; 2], offset: usize, a: [f64; 2]| {
-            dy[v + base[0] + offset] = a[0];
-            dy[v + base[1] + offset] = a[1];
+        // Lane j is helix j, its partner half 1 - j (`swap`): each lane the same
+        // operations as one helix written alone.
+        let k = Pair::splat;
+        let at = |base: [usize; 2], offset: usize| [base[0] + offset, base[1] + offset];
+        let pos = |base, offset| Pair::gather(y, at(base, offset));
+        let vel = |base, offset| Pair::gather(y, at(base, v + offset));
+        let mut store = |base, offset, a: Pair| {
+            let [a0, a1] = a.to_array();
+            let at = at(base, v + offset);
+            dy[at[0]] = a0;
+            dy[at[1]] = a1;
         };
+        let tp = k(c.tp * torques.motor);
+        let tg = k(c.tg * torques.load);
         store(
             p,
             0,
-            lanes(|j| c.a_py * f[j] + c.g - (c.kpy * y[p[j]] + c.cpy * y[v + p[j]])),
+            k(c.a_py) * f + k(c.g) - (k(c.kpy) * pos(p, 0) + k(c.cpy) * vel(p, 0)),
         );
+        let (z, dz) = (pos(p, 1), vel(p, 1));
         store(
             p,
             1,
-            lanes(|j| {
-                let (z, zj) = (p[j] + 1, p[1 - j] + 1);
-                h[j].a_pz * f[j]
-                    - (c.kplr * (y[z] - y[zj])
-                        + c.cplr * (y[v + z] - y[v + zj])
-                        + c.kpz * y[z]
-                        + c.cpz * y[v + z])
-            }),
+            Pair::new(h[0].a_pz, h[1].a_pz) * f
+                - (k(c.kplr) * (z - z.swap())
+                    + k(c.cplr) * (dz - dz.swap())
+                    + k(c.kpz) * z
+                    + k(c.cpz) * dz),
         );
-        store(
-            p,
-            2,
-            lanes(|j| c.a_pth * f[j] + tp - c.kpt * (y[p[j] + 2] - y[p[1 - j] + 2])),
-        );
+        let th = pos(p, 2);
+        store(p, 2, k(c.a_pth) * f + tp - k(c.kpt) * (th - th.swap()));
         store(
             g,
             0,
-            lanes(|j| c.a_gy * f[j] + c.g - (c.kgy * y[g[j]] + c.cgy * y[v + g[j]])),
+            k(c.a_gy) * f + k(c.g) - (k(c.kgy) * pos(g, 0) + k(c.cgy) * vel(g, 0)),
         );
+        let (z, dz) = (pos(g, 1), vel(g, 1));
         store(
             g,
             1,
-            lanes(|j| {
-                let (z, zj) = (g[j] + 1, g[1 - j] + 1);
-                h[j].a_gz * f[j]
-                    - (c.kglr * (y[z] - y[zj])
-                        + c.cglr * (y[v + z] - y[v + zj])
-                        + c.kgz * y[z]
-                        + c.cgz * y[v + z])
-            }),
+            Pair::new(h[0].a_gz, h[1].a_gz) * f
+                - (k(c.kglr) * (z - z.swap())
+                    + k(c.cglr) * (dz - dz.swap())
+                    + k(c.kgz) * z
+                    + k(c.cgz) * dz),
         );
-        store(
-            g,
-            2,
-            lanes(|j| c.a_gth * f[j] + tg - c.kgt * (y[g[j] + 2] - y[g[1 - j] + 2])),
-        );
+        let th = pos(g, 2);
+        store(g, 2, k(c.a_gth) * f + tg - k(c.kgt) * (th - th.swap()));
         if c.torsional_only {
             for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
                 dy[b] = 0.0;
