@@ -11,7 +11,7 @@ use std::ops::{Add, Mul, Sub};
 mod imp {
     use std::arch::x86_64::{
         __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd,
-        _mm_sub_pd, _mm_unpackhi_pd,
+        _mm_sqrt_pd, _mm_sub_pd, _mm_unpackhi_pd,
     };
 
     // SAFETY (every `unsafe` here): SSE2 is part of x86-64, so these intrinsics need no
@@ -44,6 +44,11 @@ mod imp {
         #[inline(always)]
         pub fn swap(self) -> Pair {
             Pair(unsafe { _mm_shuffle_pd::<1>(self.0, self.0) })
+        }
+
+        #[inline(always)]
+        pub fn sqrt(self) -> Pair {
+            Pair(unsafe { _mm_sqrt_pd(self.0) })
         }
 
         #[inline(always)]
@@ -88,6 +93,11 @@ mod imp {
         #[inline(always)]
         pub fn swap(self) -> Pair {
             Pair([self.0[1], self.0[0]])
+        }
+
+        #[inline(always)]
+        pub fn sqrt(self) -> Pair {
+            Pair([self.0[0].sqrt(), self.0[1].sqrt()])
         }
 
         #[inline(always)]

@@ -7,8 +7,9 @@ pub use super::modes::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
 };
-use super::trig::{self, lanes};
+use super::trig;
 use super::{GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
+use crate::pair::Pair;
 
 /// Hand sign s_i of helix i (0 = left: +1, 1 = right: -1).
 pub const HAND: [f64; 2] = [1.0, -1.0];
@@ -105,15 +106,23 @@ impl GearModel {
     pub(super) fn meshes_in(&self, t: f64, y: &[f64; N_STATES], b: &Branches) -> Meshes {
         let c = &self.coeffs;
         let (k, e, de) = self.excitations(t, y);
+        let stiffness = Pair::from_array(k);
         let damping = if c.varying_k {
-            lanes(|j| (c.cm * k[j]).sqrt())
+            (Pair::splat(c.cm) * stiffness).sqrt()
         } else {
-            [c.c0; 2]
+            Pair::splat(c.c0)
         };
         let (u, delta, rate) = self.deflections_with(y, e, de);
-        let f = lanes(|j| b.spring[j] * (delta[j] - b.offset[j]));
-        let kelvin_voigt = lanes(|j| k[j] * f[j] + damping[j] * rate[j]);
-        let force = lanes(|j| b.active[j] * kelvin_voigt[j]);
+        let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
+        let kelvin_voigt = stiffness * f + damping * rate;
+        let force = Pair::from_array(b.active) * kelvin_voigt;
+        let (damping, u, delta, rate) = (
+            damping.to_array(),
+            u.to_array(),
+            delta.to_array(),
+            rate.to_array(),
+        );
+        let (f, kelvin_voigt, force) = (f.to_array(), kelvin_voigt.to_array(), force.to_array());
         Meshes {
             k,
             c: damping,
@@ -139,20 +148,17 @@ impl GearModel {
             let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
             return ([k0, k1], [e0, e1], [de0, de1]);
         }
-        let phase = lanes(|j| self.phase(j, t, y).0);
-        let dphase = lanes(|j| self.phase(j, t, y).1);
+        let (phase, dphase) = self.phases(t, y);
         if c.te {
             let (s, co) = trig::sin_cos2(phase);
             let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
             let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
-            let s = trig::sin_cos2(lanes(|j| phase[j] + h[j].phi_k)).0;
-            (
-                lanes(|j| c.k_mn + c.k_ma * s[j]),
-                [h[0].e_m, h[1].e_m],
-                [0.0; 2],
-            )
+            let phi_k = Pair::new(h[0].phi_k, h[1].phi_k);
+            let s = trig::sin_cos2((Pair::from_array(phase) + phi_k).to_array()).0;
+            let k = Pair::splat(c.k_mn) + Pair::splat(c.k_ma) * Pair::from_array(s);
+            (k.to_array(), [h[0].e_m, h[1].e_m], [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
@@ -171,7 +177,7 @@ impl GearModel {
             ([c.helix[0].e_m, c.helix[1].e_m], [0.0; 2])
         };
         let (_, delta, rate) = self.deflections_with(y, e, de);
-        (delta, rate)
+        (delta.to_array(), rate.to_array())
     }
 
     /// Transverse displacement u_i, normal deflection delta_i and its rate, from the
@@ -182,33 +188,37 @@ impl GearModel {
         y: &[f64; N_STATES],
         e: [f64; 2],
         de: [f64; 2],
-    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    ) -> (Pair, Pair, Pair) {
         let c = &self.coeffs;
         let h = &c.helix;
         let (p, g, v) = (PINION, GEAR, N_DOF);
         let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
-        let u =
-            lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
-        let du = lanes(|j| {
-            y[v + p[j] + ty] + c.rb * y[v + p[j] + th]
-                - y[v + g[j] + ty]
-                - c.rb_g * y[v + g[j] + th]
-        });
-        let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + tz] - y[g[j] + tz]) - e[j]);
-        let rate =
-            lanes(|j| c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]);
+        let q =
+            |base: [usize; 2], offset: usize| Pair::gather(y, [base[0] + offset, base[1] + offset]);
+        let k = Pair::splat;
+        let (rb, rb_g, cos_b) = (k(c.rb), k(c.rb_g), k(c.cos_b));
+        let ssb = Pair::new(h[0].ssb, h[1].ssb);
+        let u = q(p, ty) + rb * q(p, th) - q(g, ty) - rb_g * q(g, th);
+        let du = q(p, v + ty) + rb * q(p, v + th) - q(g, v + ty) - rb_g * q(g, v + th);
+        let delta = cos_b * u + ssb * (q(p, tz) - q(g, tz)) - Pair::from_array(e);
+        let rate = cos_b * du + ssb * (q(p, v + tz) - q(g, v + tz)) - Pair::from_array(de);
         (u, delta, rate)
     }
 
-    /// Mesh phase phi_i and its rate (docs/model.md section 3).
+    /// Mesh phases phi_i and their rates, both helices (docs/model.md section 3).
     #[inline(always)]
-    fn phase(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> (f64, f64) {
+    fn phases(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         if c.time_phase {
-            (c.w_h * t, c.w_h)
+            ([c.w_h * t; 2], [c.w_h; 2])
         } else {
-            let th = PINION[i] + ROTATION;
-            (c.z_p * y[th], c.z_p * y[N_DOF + th])
+            let th = [PINION[0] + ROTATION, PINION[1] + ROTATION];
+            let z_p = Pair::splat(c.z_p);
+            let rates = [N_DOF + th[0], N_DOF + th[1]];
+            (
+                (z_p * Pair::gather(y, th)).to_array(),
+                (z_p * Pair::gather(y, rates)).to_array(),
+            )
         }
     }
 

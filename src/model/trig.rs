@@ -1,6 +1,8 @@
 //! Fast sine and cosine for the mesh phase (the right-hand side's only transcendental
 //! functions): measured in docs/decisions.md, "Performance".
 
+use crate::pair::Pair;
+
 /// Largest |x| taken by the inlined reduction of `sin_cos` (k = round(32 x / pi) < 2^27,
 /// so that k times each 26-bit part of pi/32 is exact); beyond it, the library's.
 const FAST_TRIG_LIMIT: f64 = 1.3e7;
@@ -110,8 +112,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// `sin_cos` of two arguments (the two helices) at once, lane by lane the same
-/// operations, so bit-identical to two calls: written as isomorphic two-lane statements
-/// the compiler packs them into SSE2 pairs (half the instructions of two calls).
+/// operations, so bit-identical to two calls: one SSE2 pair (`Pair`) for both.
 #[inline(always)]
 #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN takes the library path
 pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
@@ -124,33 +125,26 @@ pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
         let (a, b) = (sin_cos(x[0]), sin_cos(x[1]));
         return ([a.0, b.0], [a.1, b.1]);
     }
-    let shifted = lanes(|j| x[j] * INV_STEP + SHIFT);
-    let k = lanes(|j| shifted[j] - SHIFT);
-    let r = lanes(|j| ((x[j] - k[j] * STEP_1) - k[j] * STEP_2) - k[j] * STEP_3);
-    let z = lanes(|j| r[j] * r[j]);
-    let z2 = lanes(|j| z[j] * z[j]);
-    let sp = lanes(|j| {
-        (1.0 - z[j] * (1.0 / 6.0))
-            + z2[j] * ((1.0 / 120.0 - z[j] * (1.0 / 5040.0)) + z2[j] * (1.0 / 362880.0))
-    });
-    let sr = lanes(|j| r[j] * sp[j]);
-    let cp = lanes(|j| {
-        (z2[j] * (1.0 / 24.0 - z[j] * (1.0 / 720.0)) + z2[j] * z2[j] * (1.0 / 40320.0)) - z[j] * 0.5
-    });
-    let entry = |j: usize| TABLE[(shifted[j].to_bits() & 63) as usize];
-    let (t0, t1) = (entry(0), entry(1));
-    let sk = [t0.0, t1.0];
-    let ck = [t0.1, t1.1];
+    let k = Pair::splat;
+    let x = Pair::from_array(x);
+    let shifted = x * k(INV_STEP) + k(SHIFT);
+    let n = shifted - k(SHIFT);
+    let r = ((x - n * k(STEP_1)) - n * k(STEP_2)) - n * k(STEP_3);
+    let z = r * r;
+    let z2 = z * z;
+    let sp = (k(1.0) - z * k(1.0 / 6.0))
+        + z2 * ((k(1.0 / 120.0) - z * k(1.0 / 5040.0)) + z2 * k(1.0 / 362880.0));
+    let sr = r * sp;
+    let cp = (z2 * (k(1.0 / 24.0) - z * k(1.0 / 720.0)) + z2 * z2 * k(1.0 / 40320.0)) - z * k(0.5);
+    let entry = |s: f64| TABLE[(s.to_bits() & 63) as usize];
+    let [s0, s1] = shifted.to_array();
+    let (t0, t1) = (entry(s0), entry(s1));
+    let sk = Pair::new(t0.0, t1.0);
+    let ck = Pair::new(t0.1, t1.1);
     (
-        lanes(|j| sk[j] + (sk[j] * cp[j] + ck[j] * sr[j])),
-        lanes(|j| ck[j] + (ck[j] * cp[j] - sk[j] * sr[j])),
+        (sk + (sk * cp + ck * sr)).to_array(),
+        (ck + (ck * cp - sk * sr)).to_array(),
     )
-}
-
-/// The two lanes (helices) of `f`.
-#[inline(always)]
-pub fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
-    [f(0), f(1)]
 }
 
 /// sin(x), as `sin_cos(x).0` (the cosine's polynomial is dropped by the optimiser).
