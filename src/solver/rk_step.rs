@@ -4,6 +4,16 @@ use super::integrator::Integrator;
 use super::tableau::*;
 use super::OdeSystem;
 
+/// The rhs into a stage vector, which the sums after it then read from memory: the
+/// optimiser, left to forward the stores, rebuilt the sums' four-wide vectors from the
+/// rhs's two-lane registers with shuffles and spills. `black_box` is that barrier and
+/// costs no instruction (docs/decisions.md, "Performance").
+#[inline(always)]
+fn stage<S: OdeSystem<N>, const N: usize>(sys: &S, t: f64, y: &[f64; N], k: &mut [f64; N]) {
+    sys.rhs(t, y, k);
+    std::hint::black_box(k);
+}
+
 impl<const N: usize> Integrator<N> {
     /// One Dormand-Prince step of size h from (t, y) to t1 (= t + h up to round-off):
     /// stages into `k`, the result into `y_new`, `f_new`. Returns the scaled RMS error.
@@ -16,29 +26,29 @@ impl<const N: usize> Integrator<N> {
         for i in 0..N {
             tmp[i] = y[i] + h * A21 * k1[i];
         }
-        sys.rhs(t + C2 * h, &tmp, k2);
+        stage(sys, t + C2 * h, &tmp, k2);
         for i in 0..N {
             tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
         }
-        sys.rhs(t + C3 * h, &tmp, k3);
+        stage(sys, t + C3 * h, &tmp, k3);
         for i in 0..N {
             tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
         }
-        sys.rhs(t + C4 * h, &tmp, k4);
+        stage(sys, t + C4 * h, &tmp, k4);
         for i in 0..N {
             tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
         }
-        sys.rhs(t + C5 * h, &tmp, k5);
+        stage(sys, t + C5 * h, &tmp, k5);
         for i in 0..N {
             tmp[i] =
                 y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
-        sys.rhs(t1, &tmp, k6);
+        stage(sys, t1, &tmp, k6);
         for i in 0..N {
             self.y_new[i] =
                 y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
-        sys.rhs(t1, &self.y_new, &mut self.f_new);
+        stage(sys, t1, &self.y_new, &mut self.f_new);
         self.stats.rhs_evals += 6;
         // The scaled errors first, in a loop of its own that the compiler vectorises;
         // then four partial sums of their squares: a single running sum is a chain of
