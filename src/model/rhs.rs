@@ -173,8 +173,9 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     }
 
     /// The deflection thresholds move at delta_dot; the rate of the contact force is not
-    /// computed (it needs the accelerations).
-    #[inline]
+    /// computed (it needs the accelerations). Inlined into the stepping loop, which calls
+    /// it once per step (and so into its AVX variant).
+    #[inline(always)]
     fn events_and_rates(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64], rates: &mut [f64]) {
         let rate = self
             .model
