@@ -1,6 +1,7 @@
 //! The model's parameters turned into every coefficient of the equations of motion
 //! (docs/model.md sections 2 to 4), derived once, and the natural scales of its states.
 
+use super::lanes::LaneCoeffs;
 use super::mesh::HAND;
 use super::{
     ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION,
@@ -117,6 +118,8 @@ pub struct GearModel {
     pub(super) params: Params,
     pub(super) geometry: Geometry,
     pub(super) coeffs: Coeffs,
+    /// `coeffs` as the right-hand side's pairs.
+    pub(super) lanes: LaneCoeffs,
     /// Length scale of the dimensionless form and of the state scales: b_n, or m_n / 30
     /// when b_n = 0 (the paper's b_n for its module).
     pub(super) length: f64,
@@ -197,6 +200,7 @@ impl GearModel {
         Ok(GearModel {
             params,
             geometry: geo,
+            lanes: LaneCoeffs::new(&coeffs),
             coeffs,
             length,
         })

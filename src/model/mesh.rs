@@ -108,9 +108,9 @@ impl GearModel {
         let (k, e, de) = self.excitations(t, y);
         let stiffness = Pair::from_array(k);
         let damping = if c.varying_k {
-            (Pair::splat(c.cm) * stiffness).sqrt()
+            (self.lanes.cm * stiffness).sqrt()
         } else {
-            Pair::splat(c.c0)
+            self.lanes.c0
         };
         let (u, delta, rate) = self.deflections_with(y, e, de);
         let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
@@ -155,9 +155,9 @@ impl GearModel {
             let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
-            let phi_k = Pair::new(h[0].phi_k, h[1].phi_k);
-            let s = trig::sin_cos2((Pair::from_array(phase) + phi_k).to_array()).0;
-            let k = Pair::splat(c.k_mn) + Pair::splat(c.k_ma) * Pair::from_array(s);
+            let l = &self.lanes;
+            let s = trig::sin_cos2((Pair::from_array(phase) + l.phi_k).to_array()).0;
+            let k = l.k_mn + l.k_ma * Pair::from_array(s);
             (k.to_array(), [h[0].e_m, h[1].e_m], [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
@@ -189,15 +189,12 @@ impl GearModel {
         e: [f64; 2],
         de: [f64; 2],
     ) -> (Pair, Pair, Pair) {
-        let c = &self.coeffs;
-        let h = &c.helix;
         let (p, g, v) = (PINION, GEAR, N_DOF);
         let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
         let q =
             |base: [usize; 2], offset: usize| Pair::gather(y, [base[0] + offset, base[1] + offset]);
-        let k = Pair::splat;
-        let (rb, rb_g, cos_b) = (k(c.rb), k(c.rb_g), k(c.cos_b));
-        let ssb = Pair::new(h[0].ssb, h[1].ssb);
+        let l = &self.lanes;
+        let (rb, rb_g, cos_b, ssb) = (l.rb, l.rb_g, l.cos_b, l.ssb);
         let u = q(p, ty) + rb * q(p, th) - q(g, ty) - rb_g * q(g, th);
         let du = q(p, v + ty) + rb * q(p, v + th) - q(g, v + ty) - rb_g * q(g, v + th);
         let delta = cos_b * u + ssb * (q(p, tz) - q(g, tz)) - Pair::from_array(e);
@@ -213,7 +210,7 @@ impl GearModel {
             ([c.w_h * t; 2], [c.w_h; 2])
         } else {
             let th = [PINION[0] + ROTATION, PINION[1] + ROTATION];
-            let z_p = Pair::splat(c.z_p);
+            let z_p = self.lanes.z_p;
             let rates = [N_DOF + th[0], N_DOF + th[1]];
             (
                 (z_p * Pair::gather(y, th)).to_array(),

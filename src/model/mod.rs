@@ -6,6 +6,7 @@ mod energy;
 mod equilibrium;
 mod gear;
 mod geometry;
+mod lanes;
 pub mod mesh;
 mod modes;
 mod noise;

@@ -51,7 +51,7 @@ impl GearModel {
         let f = Pair::from_array(self.meshes_in(t, y, b).force);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
-        let h = &c.helix;
+        let l = &self.lanes;
         let (p, g) = (PINION, GEAR);
         // Lane j is helix j, its partner half 1 - j (`swap`): each lane the same
         // operations as one helix written alone.
@@ -70,37 +70,31 @@ impl GearModel {
         store(
             p,
             0,
-            k(c.a_py) * f + k(c.g) - (k(c.kpy) * pos(p, 0) + k(c.cpy) * vel(p, 0)),
+            l.a_py * f + l.g - (l.kpy * pos(p, 0) + l.cpy * vel(p, 0)),
         );
         let (z, dz) = (pos(p, 1), vel(p, 1));
         store(
             p,
             1,
-            Pair::new(h[0].a_pz, h[1].a_pz) * f
-                - (k(c.kplr) * (z - z.swap())
-                    + k(c.cplr) * (dz - dz.swap())
-                    + k(c.kpz) * z
-                    + k(c.cpz) * dz),
+            l.a_pz * f
+                - (l.kplr * (z - z.swap()) + l.cplr * (dz - dz.swap()) + l.kpz * z + l.cpz * dz),
         );
         let th = pos(p, 2);
-        store(p, 2, k(c.a_pth) * f + tp - k(c.kpt) * (th - th.swap()));
+        store(p, 2, l.a_pth * f + tp - l.kpt * (th - th.swap()));
         store(
             g,
             0,
-            k(c.a_gy) * f + k(c.g) - (k(c.kgy) * pos(g, 0) + k(c.cgy) * vel(g, 0)),
+            l.a_gy * f + l.g - (l.kgy * pos(g, 0) + l.cgy * vel(g, 0)),
         );
         let (z, dz) = (pos(g, 1), vel(g, 1));
         store(
             g,
             1,
-            Pair::new(h[0].a_gz, h[1].a_gz) * f
-                - (k(c.kglr) * (z - z.swap())
-                    + k(c.cglr) * (dz - dz.swap())
-                    + k(c.kgz) * z
-                    + k(c.cgz) * dz),
+            l.a_gz * f
+                - (l.kglr * (z - z.swap()) + l.cglr * (dz - dz.swap()) + l.kgz * z + l.cgz * dz),
         );
         let th = pos(g, 2);
-        store(g, 2, k(c.a_gth) * f + tg - k(c.kgt) * (th - th.swap()));
+        store(g, 2, l.a_gth * f + tg - l.kgt * (th - th.swap()));
         if c.torsional_only {
             for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
                 dy[b] = 0.0;
