@@ -10,7 +10,8 @@ use std::ops::{Add, Mul, Sub};
 #[cfg(target_arch = "x86_64")]
 mod imp {
     use std::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd,
+        __m128d, _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cmplt_pd, _mm_cvtsd_f64,
+        _mm_movemask_pd, _mm_mul_pd, _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd,
         _mm_sqrt_pd, _mm_sub_pd, _mm_unpackhi_pd,
     };
 
@@ -49,6 +50,15 @@ mod imp {
         #[inline(always)]
         pub fn sqrt(self) -> Pair {
             Pair(unsafe { _mm_sqrt_pd(self.0) })
+        }
+
+        /// |lane| < `limit` in both lanes (false for NaN): one packed comparison.
+        #[inline(always)]
+        pub fn abs_below(self, limit: f64) -> bool {
+            unsafe {
+                let abs = _mm_and_pd(self.0, _mm_castsi128_pd(_mm_set1_epi64x(i64::MAX)));
+                _mm_movemask_pd(_mm_cmplt_pd(abs, _mm_set1_pd(limit))) == 3
+            }
         }
 
         #[inline(always)]
@@ -98,6 +108,12 @@ mod imp {
         #[inline(always)]
         pub fn sqrt(self) -> Pair {
             Pair([self.0[0].sqrt(), self.0[1].sqrt()])
+        }
+
+        /// |lane| < `limit` in both lanes (false for NaN).
+        #[inline(always)]
+        pub fn abs_below(self, limit: f64) -> bool {
+            self.0[0].abs() < limit && self.0[1].abs() < limit
         }
 
         #[inline(always)]
@@ -174,6 +190,8 @@ mod tests {
             [b[0].sqrt(), b[1].sqrt()].map(f64::to_bits)
         );
         assert_eq!(pa.swap().to_array(), [a[1], a[0]]);
+        assert!(pa.abs_below(0.2) && !pa.abs_below(0.1) && !pb.abs_below(7.0));
+        assert!(!Pair::new(0.0, f64::NAN).abs_below(1.0) && Pair::splat(-0.5).abs_below(1.0));
         assert_eq!(Pair::splat(2.5).to_array(), [2.5, 2.5]);
         assert_eq!(
             Pair::gather(&[1.0, 2.0, 3.0, 4.0], [0, 3]).to_array(),

@@ -156,8 +156,8 @@ impl GearModel {
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
             let l = &self.lanes;
-            let s = trig::sin_cos2((Pair::from_array(phase) + l.phi_k).to_array()).0;
-            let k = l.k_mn + l.k_ma * Pair::from_array(s);
+            let s = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k).0;
+            let k = l.k_mn + l.k_ma * s;
             (k.to_array(), [h[0].e_m, h[1].e_m], [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])

@@ -114,19 +114,26 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `sin_cos` of two arguments (the two helices) at once, lane by lane the same
 /// operations, so bit-identical to two calls: one SSE2 pair (`Pair`) for both.
 #[inline(always)]
-#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN takes the library path
 pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    let (s, c) = sin_cos_pair(Pair::from_array(x));
+    (s.to_array(), c.to_array())
+}
+
+/// `sin_cos2` on a pair.
+#[inline(always)]
+pub(crate) fn sin_cos_pair(x: Pair) -> (Pair, Pair) {
     const INV_STEP: f64 = 10.185916357881302; // 32 / pi
     const STEP_1: f64 = 0.09817477129399776;
     const STEP_2: f64 = -8.69316729712466e-10;
     const STEP_3: f64 = 3.827021247335479e-18;
     const SHIFT: f64 = 6755399441055744.0;
-    if !(x[0].abs() < FAST_TRIG_LIMIT && x[1].abs() < FAST_TRIG_LIMIT) {
-        let (a, b) = (sin_cos(x[0]), sin_cos(x[1]));
-        return ([a.0, b.0], [a.1, b.1]);
+    // NaN takes the library path.
+    if !x.abs_below(FAST_TRIG_LIMIT) {
+        let [x0, x1] = x.to_array();
+        let (a, b) = (sin_cos(x0), sin_cos(x1));
+        return (Pair::new(a.0, b.0), Pair::new(a.1, b.1));
     }
     let k = Pair::splat;
-    let x = Pair::from_array(x);
     let shifted = x * k(INV_STEP) + k(SHIFT);
     let n = shifted - k(SHIFT);
     let r = ((x - n * k(STEP_1)) - n * k(STEP_2)) - n * k(STEP_3);
@@ -141,10 +148,7 @@ pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
     let (t0, t1) = (entry(s0), entry(s1));
     let sk = Pair::new(t0.0, t1.0);
     let ck = Pair::new(t0.1, t1.1);
-    (
-        (sk + (sk * cp + ck * sr)).to_array(),
-        (ck + (ck * cp - sk * sr)).to_array(),
-    )
+    (sk + (sk * cp + ck * sr), ck + (ck * cp - sk * sr))
 }
 
 /// sin(x), as `sin_cos(x).0` (the cosine's polynomial is dropped by the optimiser).
