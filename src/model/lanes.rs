@@ -19,6 +19,7 @@ pub(super) struct LaneCoeffs {
     pub(super) c0: Pair,
     pub(super) z_p: Pair,
     pub(super) phi_k: Pair,
+    pub(super) e_m: Pair,
     // The accelerations.
     pub(super) g: Pair,
     pub(super) a_py: Pair,
@@ -59,6 +60,7 @@ impl LaneCoeffs {
             c0: k(c.c0),
             z_p: k(c.z_p),
             phi_k: helices(|h| h.phi_k),
+            e_m: helices(|h| h.e_m),
             g: k(c.g),
             a_py: k(c.a_py),
             a_pz: helices(|h| h.a_pz),

@@ -158,7 +158,7 @@ impl GearModel {
             let l = &self.lanes;
             let s = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k).0;
             let k = l.k_mn + l.k_ma * s;
-            (k.to_array(), [h[0].e_m, h[1].e_m], [0.0; 2])
+            (k.to_array(), l.e_m.to_array(), [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
