@@ -12,7 +12,7 @@ mod imp {
     use std::arch::x86_64::{
         __m128d, _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cmplt_pd, _mm_cvtsd_f64,
         _mm_movemask_pd, _mm_mul_pd, _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd,
-        _mm_sqrt_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        _mm_sqrt_pd, _mm_sub_pd, _mm_unpackhi_pd, _mm_unpacklo_pd,
     };
 
     // SAFETY (every `unsafe` here): SSE2 is part of x86-64, so these intrinsics need no
@@ -45,6 +45,18 @@ mod imp {
         #[inline(always)]
         pub fn swap(self) -> Pair {
             Pair(unsafe { _mm_shuffle_pd::<1>(self.0, self.0) })
+        }
+
+        /// Lane 0 in both lanes.
+        #[inline(always)]
+        pub fn splat_low(self) -> Pair {
+            Pair(unsafe { _mm_unpacklo_pd(self.0, self.0) })
+        }
+
+        /// Lane 1 in both lanes.
+        #[inline(always)]
+        pub fn splat_high(self) -> Pair {
+            Pair(unsafe { _mm_unpackhi_pd(self.0, self.0) })
         }
 
         #[inline(always)]
@@ -103,6 +115,16 @@ mod imp {
         #[inline(always)]
         pub fn swap(self) -> Pair {
             Pair([self.0[1], self.0[0]])
+        }
+
+        #[inline(always)]
+        pub fn splat_low(self) -> Pair {
+            Pair([self.0[0]; 2])
+        }
+
+        #[inline(always)]
+        pub fn splat_high(self) -> Pair {
+            Pair([self.0[1]; 2])
         }
 
         #[inline(always)]
@@ -190,6 +212,8 @@ mod tests {
             [b[0].sqrt(), b[1].sqrt()].map(f64::to_bits)
         );
         assert_eq!(pa.swap().to_array(), [a[1], a[0]]);
+        assert_eq!(pa.splat_low().to_array(), [a[0]; 2]);
+        assert_eq!(pa.splat_high().to_array(), [a[1]; 2]);
         assert!(pa.abs_below(0.2) && !pa.abs_below(0.1) && !pb.abs_below(7.0));
         assert!(!Pair::new(0.0, f64::NAN).abs_below(1.0) && Pair::splat(-0.5).abs_below(1.0));
         assert_eq!(Pair::splat(2.5).to_array(), [2.5, 2.5]);

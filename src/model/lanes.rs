@@ -42,6 +42,8 @@ pub(super) struct LaneCoeffs {
     pub(super) cglr: Pair,
     pub(super) kpt: Pair,
     pub(super) kgt: Pair,
+    /// Angular accelerations per N m of (motor, load): `tp`, `tg`.
+    pub(super) torque: Pair,
 }
 
 impl LaneCoeffs {
@@ -82,6 +84,7 @@ impl LaneCoeffs {
             cglr: k(c.cglr),
             kpt: k(c.kpt),
             kgt: k(c.kgt),
+            torque: Pair::new(c.tp, c.tg),
         }
     }
 }

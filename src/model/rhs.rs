@@ -34,17 +34,19 @@ impl GearModel {
         torques: Torques,
         dy: &mut [f64; N_STATES],
     ) {
+        let torques = Pair::new(torques.motor, torques.load);
         self.rhs_with(&self.branches(modes), t, y, torques, dy)
     }
 
-    /// `rhs_in` with the modes' branches `b` (`branches`).
+    /// `rhs_in` with the modes' branches `b` (`branches`) and the torques as a pair
+    /// (motor, load).
     #[inline(always)]
     fn rhs_with(
         &self,
         b: &Branches,
         t: f64,
         y: &[f64; N_STATES],
-        torques: Torques,
+        torques: Pair,
         dy: &mut [f64; N_STATES],
     ) {
         let c = &self.coeffs;
@@ -55,7 +57,6 @@ impl GearModel {
         let (p, g) = (PINION, GEAR);
         // Lane j is helix j, its partner half 1 - j (`swap`): each lane the same
         // operations as one helix written alone.
-        let k = Pair::splat;
         let at = |base: [usize; 2], offset: usize| [base[0] + offset, base[1] + offset];
         let pos = |base, offset| Pair::gather(y, at(base, offset));
         let vel = |base, offset| Pair::gather(y, at(base, v + offset));
@@ -65,8 +66,8 @@ impl GearModel {
             dy[at[0]] = a0;
             dy[at[1]] = a1;
         };
-        let tp = k(c.tp * torques.motor);
-        let tg = k(c.tg * torques.load);
+        let per_torque = l.torque * torques;
+        let (tp, tg) = (per_torque.splat_low(), per_torque.splat_high());
         store(
             p,
             0,
@@ -157,8 +158,12 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     /// Inlined into the integrator's stages, so that its AVX variant covers it too.
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
-        self.model
-            .rhs_with(&self.branches, t, y, self.inputs.at(t), dydt)
+        // `TorqueRamp::at` on a pair (the same operations).
+        let r = &self.inputs;
+        let start = Pair::new(r.start.motor, r.start.load);
+        let rate = Pair::new(r.rate.motor, r.rate.load);
+        let torques = start + rate * Pair::splat(t - r.t0);
+        self.model.rhs_with(&self.branches, t, y, torques, dydt)
     }
 
     #[inline]
@@ -224,5 +229,37 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
             }
         }
         changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Params;
+
+    /// `GearSystem::rhs` computes the torque ramp on a pair: the bits of `TorqueRamp::at`.
+    #[test]
+    fn system_rhs_is_the_models_under_a_ramp() {
+        let model = GearModel::new(Params::default()).unwrap();
+        let start = Torques {
+            motor: 310.0,
+            load: 905.0,
+        };
+        let y = model.initial_state(start).unwrap();
+        let ramp = TorqueRamp {
+            t0: 0.3,
+            start,
+            rate: Torques {
+                motor: -1.7e3,
+                load: 2.9e4,
+            },
+        };
+        let sys = GearSystem::new(&model, ramp, 0.3, &y);
+        for t in [0.3, 0.3001234, 0.31] {
+            let (mut a, mut b) = ([0.0; N_STATES], [0.0; N_STATES]);
+            sys.rhs(t, &y, &mut a);
+            model.rhs_in(sys.modes(), t, &y, ramp.at(t), &mut b);
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "t = {t}");
+        }
     }
 }
