@@ -6,8 +6,8 @@ use super::OdeSystem;
 
 /// The rhs into a stage vector, which the sums after it then read from memory: the
 /// optimiser, left to forward the stores, rebuilt the sums' four-wide vectors from the
-/// rhs's two-lane registers with shuffles and spills. `black_box` is that barrier and
-/// costs no instruction (docs/decisions.md, "Performance").
+/// rhs's two-lane registers with shuffles and spills. `black_box` is that barrier, at
+/// the cost of one store of the pointer (docs/decisions.md, "Performance").
 #[inline(always)]
 fn stage<S: OdeSystem<N>, const N: usize>(sys: &S, t: f64, y: &[f64; N], k: &mut [f64; N]) {
     sys.rhs(t, y, k);
