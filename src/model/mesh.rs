@@ -2,13 +2,14 @@
 //! deflection and force that the right-hand side, the outputs and the switching functions
 //! (`modes.rs`) all use.
 
-use super::modes::branch;
+use super::modes::Branches;
 pub use super::modes::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
 };
-use super::trig::{self, lanes};
+use super::trig;
 use super::{GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z};
+use crate::pair::Pair;
 
 /// Hand sign s_i of helix i (0 = left: +1, 1 = right: -1).
 pub const HAND: [f64; 2] = [1.0, -1.0];
@@ -97,21 +98,31 @@ impl GearModel {
     /// transmission error), a `sqrt` only when the stiffness varies, no division.
     #[inline(always)]
     pub fn meshes(&self, t: f64, y: &[f64; N_STATES], modes: ContactModes) -> Meshes {
+        self.meshes_in(t, y, &self.branches(modes))
+    }
+
+    /// `meshes` with the modes' branches `b` (`branches`).
+    #[inline(always)]
+    pub(super) fn meshes_in(&self, t: f64, y: &[f64; N_STATES], b: &Branches) -> Meshes {
         let c = &self.coeffs;
         let (k, e, de) = self.excitations(t, y);
+        let stiffness = Pair::from_array(k);
         let damping = if c.varying_k {
-            lanes(|j| (c.cm * k[j]).sqrt())
+            (self.lanes.cm * stiffness).sqrt()
         } else {
-            [c.c0; 2]
+            self.lanes.c0
         };
         let (u, delta, rate) = self.deflections_with(y, e, de);
-        let b = [
-            branch(c.contact_law, modes[0], c.b_n),
-            branch(c.contact_law, modes[1], c.b_n),
-        ];
-        let f = lanes(|j| b[j].spring * (delta[j] - b[j].offset));
-        let kelvin_voigt = lanes(|j| k[j] * f[j] + damping[j] * rate[j]);
-        let force = lanes(|j| b[j].active * kelvin_voigt[j]);
+        let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
+        let kelvin_voigt = stiffness * f + damping * rate;
+        let force = Pair::from_array(b.active) * kelvin_voigt;
+        let (damping, u, delta, rate) = (
+            damping.to_array(),
+            u.to_array(),
+            delta.to_array(),
+            rate.to_array(),
+        );
+        let (f, kelvin_voigt, force) = (f.to_array(), kelvin_voigt.to_array(), force.to_array());
         Meshes {
             k,
             c: damping,
@@ -137,20 +148,17 @@ impl GearModel {
             let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
             return ([k0, k1], [e0, e1], [de0, de1]);
         }
-        let phase = lanes(|j| self.phase(j, t, y).0);
-        let dphase = lanes(|j| self.phase(j, t, y).1);
+        let (phase, dphase) = self.phases(t, y);
         if c.te {
             let (s, co) = trig::sin_cos2(phase);
             let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
             let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
-            let s = trig::sin_cos2(lanes(|j| phase[j] + h[j].phi_k)).0;
-            (
-                lanes(|j| c.k_mn + c.k_ma * s[j]),
-                [h[0].e_m, h[1].e_m],
-                [0.0; 2],
-            )
+            let l = &self.lanes;
+            let s = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k).0;
+            let k = l.k_mn + l.k_ma * s;
+            (k.to_array(), l.e_m.to_array(), [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
@@ -169,7 +177,7 @@ impl GearModel {
             ([c.helix[0].e_m, c.helix[1].e_m], [0.0; 2])
         };
         let (_, delta, rate) = self.deflections_with(y, e, de);
-        (delta, rate)
+        (delta.to_array(), rate.to_array())
     }
 
     /// Transverse displacement u_i, normal deflection delta_i and its rate, from the
@@ -180,33 +188,34 @@ impl GearModel {
         y: &[f64; N_STATES],
         e: [f64; 2],
         de: [f64; 2],
-    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        let c = &self.coeffs;
-        let h = &c.helix;
+    ) -> (Pair, Pair, Pair) {
         let (p, g, v) = (PINION, GEAR, N_DOF);
         let (ty, tz, th) = (TRANSLATION_Y, TRANSLATION_Z, ROTATION);
-        let u =
-            lanes(|j| y[p[j] + ty] + c.rb * y[p[j] + th] - y[g[j] + ty] - c.rb_g * y[g[j] + th]);
-        let du = lanes(|j| {
-            y[v + p[j] + ty] + c.rb * y[v + p[j] + th]
-                - y[v + g[j] + ty]
-                - c.rb_g * y[v + g[j] + th]
-        });
-        let delta = lanes(|j| c.cos_b * u[j] + h[j].ssb * (y[p[j] + tz] - y[g[j] + tz]) - e[j]);
-        let rate =
-            lanes(|j| c.cos_b * du[j] + h[j].ssb * (y[v + p[j] + tz] - y[v + g[j] + tz]) - de[j]);
+        let q =
+            |base: [usize; 2], offset: usize| Pair::gather(y, [base[0] + offset, base[1] + offset]);
+        let l = &self.lanes;
+        let (rb, rb_g, cos_b, ssb) = (l.rb, l.rb_g, l.cos_b, l.ssb);
+        let u = q(p, ty) + rb * q(p, th) - q(g, ty) - rb_g * q(g, th);
+        let du = q(p, v + ty) + rb * q(p, v + th) - q(g, v + ty) - rb_g * q(g, v + th);
+        let delta = cos_b * u + ssb * (q(p, tz) - q(g, tz)) - Pair::from_array(e);
+        let rate = cos_b * du + ssb * (q(p, v + tz) - q(g, v + tz)) - Pair::from_array(de);
         (u, delta, rate)
     }
 
-    /// Mesh phase phi_i and its rate (docs/model.md section 3).
+    /// Mesh phases phi_i and their rates, both helices (docs/model.md section 3).
     #[inline(always)]
-    fn phase(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> (f64, f64) {
+    fn phases(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         if c.time_phase {
-            (c.w_h * t, c.w_h)
+            ([c.w_h * t; 2], [c.w_h; 2])
         } else {
-            let th = PINION[i] + ROTATION;
-            (c.z_p * y[th], c.z_p * y[N_DOF + th])
+            let th = [PINION[0] + ROTATION, PINION[1] + ROTATION];
+            let z_p = self.lanes.z_p;
+            let rates = [N_DOF + th[0], N_DOF + th[1]];
+            (
+                (z_p * Pair::gather(y, th)).to_array(),
+                (z_p * Pair::gather(y, rates)).to_array(),
+            )
         }
     }
 

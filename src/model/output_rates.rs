@@ -25,7 +25,7 @@ impl GearSystem<'_> {
     /// the solution, (M(t + h, y + h y') - M(t - h, y - h y')) / 2h, smooth within one
     /// mode.
     pub fn output_rates(&self, t: f64, y: &[f64; N_STATES]) -> Outputs {
-        let (model, modes, torques) = (self.model, self.modes, self.inputs.at(t));
+        let (model, modes, torques) = (self.model, self.modes(), self.inputs.at(t));
         let mut dy = [0.0; N_STATES];
         model.rhs_in(modes, t, y, torques, &mut dy);
         // The linear outputs of the derivative are the derivatives of the linear outputs;

@@ -11,8 +11,9 @@ use super::mesh::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
 };
-use super::trig::lanes;
+use super::modes::Branches;
 use super::{ContactLaw, GearModel, TorqueRamp, Torques, GEAR, N_DOF, N_STATES, PINION};
+use crate::pair::Pair;
 use crate::solver::{Event, OdeSystem};
 
 impl GearModel {
@@ -33,64 +34,68 @@ impl GearModel {
         torques: Torques,
         dy: &mut [f64; N_STATES],
     ) {
+        let torques = Pair::new(torques.motor, torques.load);
+        self.rhs_with(&self.branches(modes), t, y, torques, dy)
+    }
+
+    /// `rhs_in` with the modes' branches `b` (`branches`) and the torques as a pair
+    /// (motor, load).
+    #[inline(always)]
+    fn rhs_with(
+        &self,
+        b: &Branches,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Pair,
+        dy: &mut [f64; N_STATES],
+    ) {
         let c = &self.coeffs;
-        let f = self.mesh_forces(modes, t, y);
+        let f = Pair::from_array(self.meshes_in(t, y, b).force);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
-        let tp = c.tp * torques.motor;
-        let tg = c.tg * torques.load;
-        let h = &c.helix;
+        let l = &self.lanes;
         let (p, g) = (PINION, GEAR);
-        // Lane j is helix j, its partner half 1 - j; two-lane statements the compiler packs
-        // into SSE2 pairs (each lane the same operations as one helix written alone).
-        let mut store = |base: [usize; 2], offset: usize, a: [f64; 2]| {
-            dy[v + base[0] + offset] = a[0];
-            dy[v + base[1] + offset] = a[1];
+        // Lane j is helix j, its partner half 1 - j (`swap`): each lane the same
+        // operations as one helix written alone.
+        let at = |base: [usize; 2], offset: usize| [base[0] + offset, base[1] + offset];
+        let pos = |base, offset| Pair::gather(y, at(base, offset));
+        let vel = |base, offset| Pair::gather(y, at(base, v + offset));
+        let mut store = |base, offset, a: Pair| {
+            let [a0, a1] = a.to_array();
+            let at = at(base, v + offset);
+            dy[at[0]] = a0;
+            dy[at[1]] = a1;
         };
+        let per_torque = l.torque * torques;
+        let (tp, tg) = (per_torque.splat_low(), per_torque.splat_high());
         store(
             p,
             0,
-            lanes(|j| c.a_py * f[j] + c.g - (c.kpy * y[p[j]] + c.cpy * y[v + p[j]])),
+            l.a_py * f + l.g - (l.kpy * pos(p, 0) + l.cpy * vel(p, 0)),
         );
+        let (z, dz) = (pos(p, 1), vel(p, 1));
         store(
             p,
             1,
-            lanes(|j| {
-                let (z, zj) = (p[j] + 1, p[1 - j] + 1);
-                h[j].a_pz * f[j]
-                    - (c.kplr * (y[z] - y[zj])
-                        + c.cplr * (y[v + z] - y[v + zj])
-                        + c.kpz * y[z]
-                        + c.cpz * y[v + z])
-            }),
+            l.a_pz * f
+                - (l.kplr * (z - z.swap()) + l.cplr * (dz - dz.swap()) + l.kpz * z + l.cpz * dz),
         );
-        store(
-            p,
-            2,
-            lanes(|j| c.a_pth * f[j] + tp - c.kpt * (y[p[j] + 2] - y[p[1 - j] + 2])),
-        );
+        let th = pos(p, 2);
+        store(p, 2, l.a_pth * f + tp - l.kpt * (th - th.swap()));
         store(
             g,
             0,
-            lanes(|j| c.a_gy * f[j] + c.g - (c.kgy * y[g[j]] + c.cgy * y[v + g[j]])),
+            l.a_gy * f + l.g - (l.kgy * pos(g, 0) + l.cgy * vel(g, 0)),
         );
+        let (z, dz) = (pos(g, 1), vel(g, 1));
         store(
             g,
             1,
-            lanes(|j| {
-                let (z, zj) = (g[j] + 1, g[1 - j] + 1);
-                h[j].a_gz * f[j]
-                    - (c.kglr * (y[z] - y[zj])
-                        + c.cglr * (y[v + z] - y[v + zj])
-                        + c.kgz * y[z]
-                        + c.cgz * y[v + z])
-            }),
+            l.a_gz * f
+                - (l.kglr * (z - z.swap()) + l.cglr * (dz - dz.swap()) + l.kgz * z + l.cgz * dz),
         );
-        store(
-            g,
-            2,
-            lanes(|j| c.a_gth * f[j] + tg - c.kgt * (y[g[j] + 2] - y[g[1 - j] + 2])),
-        );
+        let th = pos(g, 2);
+        store(g, 2, l.a_gth * f + tg - l.kgt * (th - th.swap()));
         if c.torsional_only {
             for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
                 dy[b] = 0.0;
@@ -118,7 +123,9 @@ pub struct ModeChange {
 pub struct GearSystem<'a> {
     pub model: &'a GearModel,
     pub inputs: TorqueRamp,
-    pub modes: ContactModes,
+    /// Private, so that `branches` always belongs to it (`modes()`).
+    modes: ContactModes,
+    branches: Branches,
     /// The mode changes since this system was made, in order.
     pub changes: Vec<ModeChange>,
 }
@@ -134,8 +141,14 @@ impl<'a> GearSystem<'a> {
             model,
             inputs,
             modes,
+            branches: model.branches(modes),
             changes: Vec::new(),
         }
+    }
+
+    /// The contact modes the system is in.
+    pub fn modes(&self) -> ContactModes {
+        self.modes
     }
 }
 
@@ -145,7 +158,12 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     /// Inlined into the integrator's stages, so that its AVX variant covers it too.
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
-        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dydt)
+        // `TorqueRamp::at` on a pair (the same operations).
+        let r = &self.inputs;
+        let start = Pair::new(r.start.motor, r.start.load);
+        let rate = Pair::new(r.rate.motor, r.rate.load);
+        let torques = start + rate * Pair::splat(t - r.t0);
+        self.model.rhs_with(&self.branches, t, y, torques, dydt)
     }
 
     #[inline]
@@ -154,16 +172,17 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
     }
 
     /// The deflection thresholds move at delta_dot; the rate of the contact force is not
-    /// computed (it needs the accelerations).
-    #[inline]
+    /// computed (it needs the accelerations). Inlined into the stepping loop, which calls
+    /// it once per step (and so into its AVX variant).
+    #[inline(always)]
     fn events_and_rates(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64], rates: &mut [f64]) {
         let rate = self
             .model
             .switching_functions_and_rates(t, y, self.modes, g);
-        for i in 0..2 {
+        for (i, r) in rate.into_iter().enumerate() {
             let base = SWITCHES_PER_HELIX * i;
-            rates[base + SWITCH_DRIVE] = rate[i];
-            rates[base + SWITCH_BACK] = rate[i];
+            rates[base + SWITCH_DRIVE] = r;
+            rates[base + SWITCH_BACK] = r;
             rates[base + SWITCH_PUSH] = f64::NAN;
         }
     }
@@ -198,6 +217,7 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
             let to = self.model.next_mode(i, from, crossed, rising, t, y);
             if to != from {
                 self.modes[i] = to;
+                self.branches = self.model.branches(self.modes);
                 self.changes.push(ModeChange {
                     time: t,
                     helix: i,
@@ -209,5 +229,37 @@ impl OdeSystem<N_STATES> for GearSystem<'_> {
             }
         }
         changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Params;
+
+    /// `GearSystem::rhs` computes the torque ramp on a pair: the bits of `TorqueRamp::at`.
+    #[test]
+    fn system_rhs_is_the_models_under_a_ramp() {
+        let model = GearModel::new(Params::default()).unwrap();
+        let start = Torques {
+            motor: 310.0,
+            load: 905.0,
+        };
+        let y = model.initial_state(start).unwrap();
+        let ramp = TorqueRamp {
+            t0: 0.3,
+            start,
+            rate: Torques {
+                motor: -1.7e3,
+                load: 2.9e4,
+            },
+        };
+        let sys = GearSystem::new(&model, ramp, 0.3, &y);
+        for t in [0.3, 0.3001234, 0.31] {
+            let (mut a, mut b) = ([0.0; N_STATES], [0.0; N_STATES]);
+            sys.rhs(t, &y, &mut a);
+            model.rhs_in(sys.modes(), t, &y, ramp.at(t), &mut b);
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "t = {t}");
+        }
     }
 }

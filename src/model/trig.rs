@@ -1,6 +1,8 @@
 //! Fast sine and cosine for the mesh phase (the right-hand side's only transcendental
 //! functions): measured in docs/decisions.md, "Performance".
 
+use crate::pair::Pair;
+
 /// Largest |x| taken by the inlined reduction of `sin_cos` (k = round(32 x / pi) < 2^27,
 /// so that k times each 26-bit part of pi/32 is exact); beyond it, the library's.
 const FAST_TRIG_LIMIT: f64 = 1.3e7;
@@ -110,47 +112,43 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// `sin_cos` of two arguments (the two helices) at once, lane by lane the same
-/// operations, so bit-identical to two calls: written as isomorphic two-lane statements
-/// the compiler packs them into SSE2 pairs (half the instructions of two calls).
+/// operations, so bit-identical to two calls: one SSE2 pair (`Pair`) for both.
 #[inline(always)]
-#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN takes the library path
 pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    let (s, c) = sin_cos_pair(Pair::from_array(x));
+    (s.to_array(), c.to_array())
+}
+
+/// `sin_cos2` on a pair.
+#[inline(always)]
+pub(crate) fn sin_cos_pair(x: Pair) -> (Pair, Pair) {
     const INV_STEP: f64 = 10.185916357881302; // 32 / pi
     const STEP_1: f64 = 0.09817477129399776;
     const STEP_2: f64 = -8.69316729712466e-10;
     const STEP_3: f64 = 3.827021247335479e-18;
     const SHIFT: f64 = 6755399441055744.0;
-    if !(x[0].abs() < FAST_TRIG_LIMIT && x[1].abs() < FAST_TRIG_LIMIT) {
-        let (a, b) = (sin_cos(x[0]), sin_cos(x[1]));
-        return ([a.0, b.0], [a.1, b.1]);
+    // NaN takes the library path.
+    if !x.abs_below(FAST_TRIG_LIMIT) {
+        let [x0, x1] = x.to_array();
+        let (a, b) = (sin_cos(x0), sin_cos(x1));
+        return (Pair::new(a.0, b.0), Pair::new(a.1, b.1));
     }
-    let shifted = lanes(|j| x[j] * INV_STEP + SHIFT);
-    let k = lanes(|j| shifted[j] - SHIFT);
-    let r = lanes(|j| ((x[j] - k[j] * STEP_1) - k[j] * STEP_2) - k[j] * STEP_3);
-    let z = lanes(|j| r[j] * r[j]);
-    let z2 = lanes(|j| z[j] * z[j]);
-    let sp = lanes(|j| {
-        (1.0 - z[j] * (1.0 / 6.0))
-            + z2[j] * ((1.0 / 120.0 - z[j] * (1.0 / 5040.0)) + z2[j] * (1.0 / 362880.0))
-    });
-    let sr = lanes(|j| r[j] * sp[j]);
-    let cp = lanes(|j| {
-        (z2[j] * (1.0 / 24.0 - z[j] * (1.0 / 720.0)) + z2[j] * z2[j] * (1.0 / 40320.0)) - z[j] * 0.5
-    });
-    let entry = |j: usize| TABLE[(shifted[j].to_bits() & 63) as usize];
-    let (t0, t1) = (entry(0), entry(1));
-    let sk = [t0.0, t1.0];
-    let ck = [t0.1, t1.1];
-    (
-        lanes(|j| sk[j] + (sk[j] * cp[j] + ck[j] * sr[j])),
-        lanes(|j| ck[j] + (ck[j] * cp[j] - sk[j] * sr[j])),
-    )
-}
-
-/// The two lanes (helices) of `f`.
-#[inline(always)]
-pub fn lanes(f: impl Fn(usize) -> f64) -> [f64; 2] {
-    [f(0), f(1)]
+    let k = Pair::splat;
+    let shifted = x * k(INV_STEP) + k(SHIFT);
+    let n = shifted - k(SHIFT);
+    let r = ((x - n * k(STEP_1)) - n * k(STEP_2)) - n * k(STEP_3);
+    let z = r * r;
+    let z2 = z * z;
+    let sp = (k(1.0) - z * k(1.0 / 6.0))
+        + z2 * ((k(1.0 / 120.0) - z * k(1.0 / 5040.0)) + z2 * k(1.0 / 362880.0));
+    let sr = r * sp;
+    let cp = (z2 * (k(1.0 / 24.0) - z * k(1.0 / 720.0)) + z2 * z2 * k(1.0 / 40320.0)) - z * k(0.5);
+    let entry = |s: f64| TABLE[(s.to_bits() & 63) as usize];
+    let [s0, s1] = shifted.to_array();
+    let (t0, t1) = (entry(s0), entry(s1));
+    let sk = Pair::new(t0.0, t1.0);
+    let ck = Pair::new(t0.1, t1.1);
+    (sk + (sk * cp + ck * sr), ck + (ck * cp - sk * sr))
 }
 
 /// sin(x), as `sin_cos(x).0` (the cosine's polynomial is dropped by the optimiser).
