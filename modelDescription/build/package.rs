@@ -43,11 +43,30 @@ pub fn build_cdylib(
     // The gear's exports without the drivetrain's models (they are not part of this FMU).
     command
         .arg("--lib")
-        .args(["--no-default-features", "--features", "gear-fmu"])
+        .args(["--no-default-features", "--features", "gear-fmu"]);
+    run_nested(command, manifest_dir, &build_dir, &profile, &what)?;
+    let library = platforms::built_library(target, platform, cross, &profile);
+    if !library.is_file() {
+        return Err(format!("{what} produced no {}", library.display()));
+    }
+    Ok(library)
+}
+
+/// Runs a nested `command` (a `cargo build` or its cross variant, with what it builds)
+/// on this package into `build_dir`, with the outer build's `profile`; `what` names it in
+/// the errors.
+fn run_nested(
+    mut command: Command,
+    manifest_dir: &Path,
+    build_dir: &Path,
+    profile: &str,
+    what: &str,
+) -> Result<(), String> {
+    command
         .arg("--manifest-path")
         .arg(manifest_dir.join("Cargo.toml"))
         .arg("--target-dir")
-        .arg(&build_dir)
+        .arg(build_dir)
         .env("DHG_NESTED_BUILD", "1")
         .env_remove("CARGO_TARGET_DIR");
     // PROFILE is "release" for every optimised profile and "debug" otherwise.
@@ -59,15 +78,11 @@ pub fn build_cdylib(
         .map_err(|e| format!("cannot run nested cargo for {what}: {e}"))?;
     if !output.status.success() {
         return Err(format!(
-            "nested `cargo build --lib` ({what}) failed:\n{}",
+            "nested `cargo build` ({what}) failed:\n{}",
             String::from_utf8_lossy(&output.stderr)
         ));
     }
-    let library = platforms::built_library(target, platform, cross, &profile);
-    if !library.is_file() {
-        return Err(format!("{what} produced no {}", library.display()));
-    }
-    Ok(library)
+    Ok(())
 }
 
 /// Writes the .fmu (deflate, forward slashes): the description, each (path in the
@@ -123,29 +138,17 @@ pub fn companion_fmus(
         .ok_or_else(|| format!("the companion FMUs carry no binary for the target {triple}"))?;
     let build_dir = platforms::build_dir(target, platform, false);
     let mut command = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
-    command
-        .arg("build")
-        .arg("--manifest-path")
-        .arg(manifest_dir.join("Cargo.toml"))
-        .arg("--target-dir")
-        .arg(&build_dir)
-        .env("DHG_NESTED_BUILD", "1")
-        .env_remove("CARGO_TARGET_DIR");
+    command.arg("build");
     for (key, _, _) in companions {
         command.arg("-p").arg(format!("drivetrain_{key}"));
     }
-    if profile == "release" {
-        command.arg("--release");
-    }
-    let output = command
-        .output()
-        .map_err(|e| format!("cannot run nested cargo for the companion FMUs: {e}"))?;
-    if !output.status.success() {
-        return Err(format!(
-            "nested `cargo build` of the companion FMUs failed:\n{}",
-            String::from_utf8_lossy(&output.stderr)
-        ));
-    }
+    run_nested(
+        command,
+        manifest_dir,
+        &build_dir,
+        &profile,
+        "the build of the companion FMUs",
+    )?;
     for (key, name, xml) in companions {
         let file = platform
             .built_file
