@@ -108,7 +108,7 @@ impl Run {
             self.fill(parts)?;
         }
         for (value, &vr) in out.iter_mut().zip(vrs) {
-            *value = pick(&self.cache, (table::packed(vr) & 0xffff) as usize);
+            *value = pick(&self.cache, (table::packed(vr) & table::SLOT_BITS) as usize);
         }
         Ok(())
     }

@@ -90,6 +90,9 @@ pub const NO_ACCESS: u32 = 0;
 /// there are value references, `NO_ACCESS`, stands for every reference beyond them.
 pub static PACKED: [u32; ACCESS.len() + 1] = pack(&ACCESS);
 
+/// The bits of `PACKED` that hold the slot.
+pub const SLOT_BITS: u32 = 0xffff;
+
 /// The bits of `PACKED` that name parts.
 pub const PART_BITS: u32 = 0b1111 << 16;
 
