@@ -32,19 +32,22 @@ pub fn wrong_type(v: &Variable, asked: &str) -> String {
 pub struct CheckedReferences {
     family: Option<Family>,
     vrs: Vec<u32>,
+    /// Their slots in the cache, in their order.
+    slots: Vec<u16>,
     /// The parts of the cache they need, as `table::part_bit`s.
     parts: u32,
 }
 
 impl CheckedReferences {
-    /// The parts `vrs` need, once each is known and of `family`; else the error that
-    /// names the first that is not.
-    fn parts_of(&mut self, family: Family, vrs: &[u32]) -> Result<u32, String> {
+    /// The parts `vrs` need, once each is known and of `family`, and whether they are
+    /// kept (then `slots` are theirs); else the error that names the first that is not.
+    #[inline(always)]
+    fn parts_of(&mut self, family: Family, vrs: &[u32]) -> Result<(u32, bool), String> {
         // A few references are checked faster than compared (the comparison is a call).
         const FEW: usize = 8;
         let kept = vrs.len() > FEW;
         if kept && self.family == Some(family) && self.vrs == vrs {
-            return Ok(self.parts);
+            return Ok((self.parts, true));
         }
         // The family's bit stands in every entry only if all are known and of the family.
         let (mut all, mut any) = (u32::MAX, 0);
@@ -58,12 +61,20 @@ impl CheckedReferences {
         }
         let parts = any & table::PART_BITS;
         if kept {
-            self.family = Some(family);
-            self.vrs.clear();
-            self.vrs.extend_from_slice(vrs);
-            self.parts = parts;
+            self.keep(family, vrs, parts);
         }
-        Ok(parts)
+        Ok((parts, kept))
+    }
+
+    #[inline(never)]
+    fn keep(&mut self, family: Family, vrs: &[u32], parts: u32) {
+        self.family = Some(family);
+        self.vrs.clear();
+        self.vrs.extend_from_slice(vrs);
+        self.slots.clear();
+        let slot = |&vr| (table::packed(vr) & table::SLOT_BITS) as u16;
+        self.slots.extend(vrs.iter().map(slot));
+        self.parts = parts;
     }
 }
 
@@ -96,6 +107,7 @@ impl Run {
     /// takes a variable's value from the cache by its slot. Every reference is checked
     /// (known, of `family`, its value available) before anything is written, so an
     /// error leaves `out` untouched.
+    #[inline(always)]
     pub fn get<T>(
         &mut self,
         family: Family,
@@ -103,12 +115,18 @@ impl Run {
         out: &mut [T],
         pick: impl Fn(&Cache, usize) -> T,
     ) -> Result<(), String> {
-        let parts = self.checked.parts_of(family, vrs)?;
+        let (parts, kept) = self.checked.parts_of(family, vrs)?;
         if !self.cache.has_all(parts) {
             self.fill(parts)?;
         }
-        for (value, &vr) in out.iter_mut().zip(vrs) {
-            *value = pick(&self.cache, (table::packed(vr) & table::SLOT_BITS) as usize);
+        if kept {
+            for (value, &slot) in out.iter_mut().zip(&self.checked.slots) {
+                *value = pick(&self.cache, usize::from(slot));
+            }
+        } else {
+            for (value, &vr) in out.iter_mut().zip(vrs) {
+                *value = pick(&self.cache, (table::packed(vr) & table::SLOT_BITS) as usize);
+            }
         }
         Ok(())
     }

@@ -142,10 +142,16 @@ impl Host {
 
     /// A call's trace line, formatted only when the category is on: a master steps
     /// millions of times with logging off.
+    #[inline(always)]
     pub fn trace(&self, message: std::fmt::Arguments) {
         if self.categories[Category::All as usize] {
-            self.log(Status::Ok, Category::All, &message.to_string());
+            self.trace_now(message);
         }
+    }
+
+    #[cold]
+    fn trace_now(&self, message: std::fmt::Arguments) {
+        self.log(Status::Ok, Category::All, &message.to_string());
     }
 
     /// Turns the named categories (none: all) on or off; an unknown or missing (None)
