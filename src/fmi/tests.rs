@@ -121,33 +121,43 @@ fn a_function_of_the_other_version_is_refused() {
     drop(unsafe { Box::from_raw(c as *mut Instance) });
 }
 
-/// The getters keep the last references they checked: the same array again is read
-/// without checking, but a changed reference or another family is checked again, and a
-/// refused read leaves the values as they were.
+/// The getters keep the last references they checked (more than a few): the same array
+/// again is read without checking, but a changed reference or another family is checked
+/// again, and a refused read leaves the values as they were.
 #[test]
 fn references_are_checked_again_when_they_change() {
     use super::{Cache, Family};
     let pick = |cache: &Cache, slot: usize| cache.real_at(slot);
     let mut run = super::Run::default();
-    let k_mn = table::VARIABLES
-        .iter()
-        .find(|v| v.name == "K_mn")
-        .expect("K_mn")
-        .vr;
-    let mut vrs = [k_mn, k_mn];
-    let mut out = [0.0; 2];
+    let vr = |name: &str| {
+        table::VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .expect(name)
+            .vr
+    };
+    let (k_mn, k_ma) = (vr("K_mn"), vr("K_ma"));
+    let p = Params::default();
+    let mut vrs = [k_mn; 12];
+    vrs[11] = k_ma;
+    let mut out = [0.0; 12];
     run.get(Family::Real, &vrs, &mut out, pick)
-        .expect("two Reals");
-    assert_eq!(out, [Params::default().k_mn; 2]);
-    out = [7.0; 2];
-    vrs[1] = 3;
+        .expect("twelve Reals");
+    assert_eq!((out[0], out[11]), (p.k_mn, p.k_ma));
+    // The same length, other references: read anew, not through the kept slots.
+    vrs.swap(0, 11);
+    run.get(Family::Real, &vrs, &mut out, pick)
+        .expect("twelve Reals again");
+    assert_eq!((out[0], out[1], out[11]), (p.k_ma, p.k_mn, p.k_mn));
+    out = [7.0; 12];
+    vrs[5] = 3;
     let refusal = run.get(Family::Real, &vrs, &mut out, pick);
     assert_eq!(refusal, Err("unknown value reference 3".to_owned()));
-    assert_eq!(out, [7.0; 2], "all or nothing");
-    vrs[1] = k_mn;
-    let refusal = run.get(Family::Integer, &vrs, &mut [0; 2], |c, s| c.integer_at(s));
+    assert_eq!(out, [7.0; 12], "all or nothing");
+    vrs[5] = k_mn;
+    let refusal = run.get(Family::Integer, &vrs, &mut [0; 12], |c, s| c.integer_at(s));
     assert!(refusal.is_err_and(|m| m.ends_with("is a Real, not an Integer")));
     run.get(Family::Real, &vrs, &mut out, pick)
-        .expect("the same two Reals");
-    assert_eq!(out, [Params::default().k_mn; 2]);
+        .expect("the same twelve Reals");
+    assert_eq!((out[0], out[5], out[11]), (p.k_ma, p.k_mn, p.k_mn));
 }
