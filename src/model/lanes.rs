@@ -22,28 +22,26 @@ pub(super) struct LaneCoeffs {
     pub(super) e_m: Pair,
     // The accelerations.
     pub(super) g: Pair,
-    pub(super) a_py: Pair,
-    pub(super) a_pz: Pair,
-    pub(super) a_pth: Pair,
-    pub(super) a_gy: Pair,
-    pub(super) a_gz: Pair,
-    pub(super) a_gth: Pair,
-    pub(super) kpy: Pair,
-    pub(super) cpy: Pair,
-    pub(super) kgy: Pair,
-    pub(super) cgy: Pair,
-    pub(super) kpz: Pair,
-    pub(super) cpz: Pair,
-    pub(super) kgz: Pair,
-    pub(super) cgz: Pair,
-    pub(super) kplr: Pair,
-    pub(super) cplr: Pair,
-    pub(super) kglr: Pair,
-    pub(super) cglr: Pair,
-    pub(super) kpt: Pair,
-    pub(super) kgt: Pair,
+    pub(super) pinion: BodyLanes,
+    pub(super) gear: BodyLanes,
     /// Angular accelerations per N m of (motor, load): `tp`, `tg`.
     pub(super) torque: Pair,
+}
+
+/// One body's acceleration coefficients (`Coeffs` has the meaning of each: `a_y` is
+/// `a_py` for the pinion, `a_gy` for the gear, and so on).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BodyLanes {
+    pub(super) a_y: Pair,
+    pub(super) a_z: Pair,
+    pub(super) a_th: Pair,
+    pub(super) ky: Pair,
+    pub(super) cy: Pair,
+    pub(super) kz: Pair,
+    pub(super) cz: Pair,
+    pub(super) klr: Pair,
+    pub(super) clr: Pair,
+    pub(super) kt: Pair,
 }
 
 impl LaneCoeffs {
@@ -51,6 +49,20 @@ impl LaneCoeffs {
         let k = Pair::splat;
         let h = &c.helix;
         let helices = |f: fn(&super::gear::HelixCoeffs) -> f64| Pair::new(f(&h[0]), f(&h[1]));
+        // [a_y, a_th], a_z (per helix), [k_y, c_y, k_z, c_z, k_lr, c_lr, k_t].
+        let body =
+            |[a_y, a_th]: [f64; 2], a_z, [ky, cy, kz, cz, klr, clr, kt]: [f64; 7]| BodyLanes {
+                a_y: k(a_y),
+                a_z,
+                a_th: k(a_th),
+                ky: k(ky),
+                cy: k(cy),
+                kz: k(kz),
+                cz: k(cz),
+                klr: k(klr),
+                clr: k(clr),
+                kt: k(kt),
+            };
         LaneCoeffs {
             rb: k(c.rb),
             rb_g: k(c.rb_g),
@@ -64,26 +76,16 @@ impl LaneCoeffs {
             phi_k: helices(|h| h.phi_k),
             e_m: helices(|h| h.e_m),
             g: k(c.g),
-            a_py: k(c.a_py),
-            a_pz: helices(|h| h.a_pz),
-            a_pth: k(c.a_pth),
-            a_gy: k(c.a_gy),
-            a_gz: helices(|h| h.a_gz),
-            a_gth: k(c.a_gth),
-            kpy: k(c.kpy),
-            cpy: k(c.cpy),
-            kgy: k(c.kgy),
-            cgy: k(c.cgy),
-            kpz: k(c.kpz),
-            cpz: k(c.cpz),
-            kgz: k(c.kgz),
-            cgz: k(c.cgz),
-            kplr: k(c.kplr),
-            cplr: k(c.cplr),
-            kglr: k(c.kglr),
-            cglr: k(c.cglr),
-            kpt: k(c.kpt),
-            kgt: k(c.kgt),
+            pinion: body(
+                [c.a_py, c.a_pth],
+                helices(|h| h.a_pz),
+                [c.kpy, c.cpy, c.kpz, c.cpz, c.kplr, c.cplr, c.kpt],
+            ),
+            gear: body(
+                [c.a_gy, c.a_gth],
+                helices(|h| h.a_gz),
+                [c.kgy, c.cgy, c.kgz, c.cgz, c.kglr, c.cglr, c.kgt],
+            ),
             torque: Pair::new(c.tp, c.tg),
         }
     }

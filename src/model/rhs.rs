@@ -7,6 +7,7 @@
 //! options, and at most one `sin` (or one `sin_cos` with a transmission error) and one
 //! `sqrt` (only when the stiffness varies) per helix.
 
+use super::lanes::BodyLanes;
 use super::mesh::{
     ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
     SWITCH_PUSH,
@@ -54,48 +55,10 @@ impl GearModel {
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let l = &self.lanes;
-        let (p, g) = (PINION, GEAR);
-        // Lane j is helix j, its partner half 1 - j (`swap`): each lane the same
-        // operations as one helix written alone.
-        let at = |base: [usize; 2], offset: usize| [base[0] + offset, base[1] + offset];
-        let pos = |base, offset| Pair::gather(y, at(base, offset));
-        let vel = |base, offset| Pair::gather(y, at(base, v + offset));
-        let mut store = |base, offset, a: Pair| {
-            let [a0, a1] = a.to_array();
-            let at = at(base, v + offset);
-            dy[at[0]] = a0;
-            dy[at[1]] = a1;
-        };
         let per_torque = l.torque * torques;
         let (tp, tg) = (per_torque.splat_low(), per_torque.splat_high());
-        store(
-            p,
-            0,
-            l.a_py * f + l.g - (l.kpy * pos(p, 0) + l.cpy * vel(p, 0)),
-        );
-        let (z, dz) = (pos(p, 1), vel(p, 1));
-        store(
-            p,
-            1,
-            l.a_pz * f
-                - (l.kplr * (z - z.swap()) + l.cplr * (dz - dz.swap()) + l.kpz * z + l.cpz * dz),
-        );
-        let th = pos(p, 2);
-        store(p, 2, l.a_pth * f + tp - l.kpt * (th - th.swap()));
-        store(
-            g,
-            0,
-            l.a_gy * f + l.g - (l.kgy * pos(g, 0) + l.cgy * vel(g, 0)),
-        );
-        let (z, dz) = (pos(g, 1), vel(g, 1));
-        store(
-            g,
-            1,
-            l.a_gz * f
-                - (l.kglr * (z - z.swap()) + l.cglr * (dz - dz.swap()) + l.kgz * z + l.cgz * dz),
-        );
-        let th = pos(g, 2);
-        store(g, 2, l.a_gth * f + tg - l.kgt * (th - th.swap()));
+        body(y, dy, PINION, &l.pinion, f, l.g, tp);
+        body(y, dy, GEAR, &l.gear, f, l.g, tg);
         if c.torsional_only {
             for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
                 dy[b] = 0.0;
@@ -105,6 +68,40 @@ impl GearModel {
             }
         }
     }
+}
+
+/// The accelerations of one body's halves (docs/model.md section 4; `base`: the first
+/// coordinates of its two halves, `c` its coefficients) under the mesh forces `f`,
+/// gravity `g` and the angular acceleration of its torque. Lane j is helix j, its
+/// partner half 1 - j (`swap`): each lane the same operations as one helix written alone.
+#[inline(always)]
+fn body(
+    y: &[f64; N_STATES],
+    dy: &mut [f64; N_STATES],
+    base: [usize; 2],
+    c: &BodyLanes,
+    f: Pair,
+    g: Pair,
+    torque: Pair,
+) {
+    let v = N_DOF;
+    let at = |offset: usize| [base[0] + offset, base[1] + offset];
+    let pos = |offset| Pair::gather(y, at(offset));
+    let vel = |offset| Pair::gather(y, at(v + offset));
+    let mut store = |offset, a: Pair| {
+        let [a0, a1] = a.to_array();
+        let [i0, i1] = at(v + offset);
+        dy[i0] = a0;
+        dy[i1] = a1;
+    };
+    store(0, c.a_y * f + g - (c.ky * pos(0) + c.cy * vel(0)));
+    let (z, dz) = (pos(1), vel(1));
+    store(
+        1,
+        c.a_z * f - (c.klr * (z - z.swap()) + c.clr * (dz - dz.swap()) + c.kz * z + c.cz * dz),
+    );
+    let th = pos(2);
+    store(2, c.a_th * f + torque - c.kt * (th - th.swap()));
 }
 
 /// A change of contact mode of one helix, at a located switch.
