@@ -7,7 +7,8 @@ SystemStructure.ssd, one parameter set per component (resources/<name>.ssv) and 
 FMUs under resources/. Its layout is the one libcosim 0.0.6 (libcosimpy) and ecos 0.7.2
 (ecospy) both read (docs/drivetrain.md, "The SSP"): the SSP 1.0 namespaces with the
 prefixes ssd/ssc/ssv, typed connectors, a LinearTransformation on each connection and
-the OSP fixed-step annotation in the DefaultExperiment. Connector kinds come from each
+the OSP fixed-step annotation in the DefaultExperiment; OMSimulator reads OpenModelica's
+fixed-step annotation on the root system beside it, with the same step. Connector kinds come from each
 FMU's modelDescription.xml. Standard library only.
 """
 
@@ -29,8 +30,26 @@ NAMESPACES = (
     'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
     'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
     'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
-    'xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"'
+    'xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" '
+    'xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"'
 )
+# OMSimulator's fixed-step master ("oms-ma"): its tolerances bound the iteration of an
+# algebraic loop, which the FMUs' declared dependencies leave none of (docs/drivetrain.md,
+# "The SSP"); OMSimulator's own defaults.
+OMS_TOLERANCES = {"absoluteTolerance": 1e-4, "relativeTolerance": 1e-4}
+
+
+def oms_annotation(step):
+    """OpenModelica's vendor annotation on the root system: OMSimulator takes the system's
+    kind (a weakly coupled co-simulation) and its fixed step from it alone."""
+    tolerances = " ".join(f'{k}="{v!r}"' for k, v in OMS_TOLERANCES.items())
+    return (
+        '    <ssd:Annotations>\n      <ssc:Annotation type="org.openmodelica">\n'
+        "        <oms:Annotations><oms:SimulationInformation>"
+        f'<oms:FixedStepMaster description="oms-ma" stepSize="{step!r}" {tolerances}/>'
+        "</oms:SimulationInformation></oms:Annotations>\n"
+        "      </ssc:Annotation>\n    </ssd:Annotations>\n"
+    )
 
 
 def read_system(path=SYSTEM):
@@ -127,7 +146,9 @@ def ssd(system, fmus, step):
         + "\n".join(elements)
         + "\n    </ssd:Elements>\n    <ssd:Connections>\n"
         + "\n".join(connections)
-        + "\n    </ssd:Connections>\n  </ssd:System>\n"
+        + "\n    </ssd:Connections>\n"
+        + oms_annotation(step)
+        + "  </ssd:System>\n"
         f'  <ssd:DefaultExperiment startTime="{system["start"]!r}" stopTime="{system["stop"]!r}">\n'
         '    <ssd:Annotations>\n      <ssc:Annotation type="com.opensimulationplatform">\n'
         f'        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{step!r}"/></osp:Algorithm>\n'

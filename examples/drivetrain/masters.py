@@ -15,20 +15,34 @@ import glob
 import os
 import sys
 
-# (instance, variable) of each column, in the order of the reference's CSV
-# (examples/drivetrain_reference.rs). The shaft torques are read from the companions'
-# outputs: the gear's inputs hold the value the master last transferred, which libcosim
-# and ecos transfer at different moments.
-COLUMNS = [
-    ("motor.w", "motor", "rotor.w"),
-    ("pinion.w", "gear", "pinion.w"),
-    ("gear.w", "gear", "gear.w"),
-    ("load.w", "load", "load.w"),
-    ("motorTorque", "motor", "shaft.tau"),
-    ("loadTorque", "load", "shaft.tau"),
-    ("mesh.left.F", "gear", "mesh.left.F"),
-    ("mesh.right.F", "gear", "mesh.right.F"),
+# (instance, variable) read at each sample, and the parameters read once. The shaft
+# torques are computed here from the states at the sample, k theta + c (speed difference)
+# as each companion does: a companion's torque feeds its received speed through its damper
+# (docs/fmi.md, "Dependencies"), so what a master reads of it depends on whether the
+# master has passed the gear's new speed yet, which libcosim and ecos do at different
+# moments; the gear's inputs likewise hold whatever was transferred last.
+READ = [
+    ("motor", "rotor.w"),
+    ("gear", "pinion.w"),
+    ("gear", "gear.w"),
+    ("load", "load.w"),
+    ("motor", "shaft.twist"),
+    ("load", "shaft.twist"),
+    ("gear", "mesh.left.F"),
+    ("gear", "mesh.right.F"),
 ]
+PARAMETERS = [("motor", "k_m"), ("motor", "c_m"), ("load", "k_L"), ("load", "c_L")]
+# The columns, in the order of the reference's CSV (examples/drivetrain_reference.rs).
+COLUMNS = ["motor.w", "pinion.w", "gear.w", "load.w", "motorTorque", "loadTorque", "mesh.left.F", "mesh.right.F"]
+
+
+def columns(values, p):
+    """One CSV row's columns from the values of READ and the parameters `p`."""
+    w_m, w_p, w_g, w_l, twist_m, twist_l, f_l, f_r = values
+    k_m, c_m, k_l, c_l = p
+    return [w_m, w_p, w_g, w_l, k_m * twist_m + c_m * (w_m - w_p), k_l * twist_l + c_l * (w_g - w_l), f_l, f_r]
+
+
 NS = 1_000_000_000
 
 
@@ -53,11 +67,12 @@ def run_libcosim(ssp, step, duration, sample):
     observer = CosimObserver.create_last_value()
     execution.add_observer(observer)
     rows = []
+    read = lambda pairs: [observer.last_real_values(index[i], [refs[i][v]])[0] for i, v in pairs]  # noqa: E731
     for t in sample_times(duration, sample):
         if not execution.simulate_until(int(round(t * NS))):
             raise SystemExit(f"libcosim: simulate_until({t}) failed")
         now = execution.status().current_time / NS
-        rows.append([now] + [observer.last_real_values(index[i], [refs[i][v]])[0] for _, i, v in COLUMNS])
+        rows.append([now] + columns(read(READ), read(PARAMETERS)))
     return rows
 
 
@@ -75,7 +90,8 @@ def run_ecos(ssp, step, duration, sample):
             # ecos sums its steps and stops at the last step that does not pass the
             # target: half a step more reaches t itself.
             sim.step_until(t + 0.5 * step)
-            rows.append([sim.get_time()] + [sim.get_real(f"{i}::{v}") for _, i, v in COLUMNS])
+            read = [sim.get_real(f"{i}::{v}") for i, v in READ]
+            rows.append([sim.get_time()] + columns(read, [sim.get_real(f"{i}::{v}") for i, v in PARAMETERS]))
         sim.terminate()
     return rows
 
@@ -86,7 +102,7 @@ def main(argv):
     rows = run(os.path.abspath(ssp), float(step), float(duration), float(sample))
     with open(out, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["time"] + [c for c, _, _ in COLUMNS])
+        writer.writerow(["time"] + COLUMNS)
         for row in rows:
             writer.writerow([repr(float(v)) for v in row])
 

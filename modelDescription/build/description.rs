@@ -191,19 +191,24 @@ pub fn value_attributes<'a>(spec: &Spec, v: &'a spec::Variable) -> Vec<Attribute
 
 /// The model structure, each variable by its position in variables.toml.
 pub struct Structure {
-    pub outputs: Vec<usize>,
+    pub outputs: Vec<Unknown>,
     /// In state order.
     pub derivatives: Vec<Unknown>,
     /// In variables.toml order.
     pub initial_unknowns: Vec<Unknown>,
-    /// In the order of the switching functions.
-    pub event_indicators: Vec<usize>,
+    /// In the order of the switching functions, with what they depend on.
+    pub event_indicators: Vec<Unknown>,
 }
 
-/// Outputs on every input and model parameter (the solver options change no output's
-/// definition), calculated parameters on what they are made of, the Model Exchange
-/// states and derivatives (`model_exchange`) as they give. Outputs and event indicators
-/// list no dependencies: both versions then assume every known, the safe over-statement.
+/// Every dependency is declared (docs/fmi.md, "Dependencies"), each of kind `dependent`:
+/// - an output on what it names in `depends_on` (the inputs that feed through, and the
+///   time where it enters at a given state), and with Model Exchange on every continuous
+///   state (a safe over-statement: the mesh quantities of a helix take only its halves);
+/// - an event indicator on every state and the time;
+/// - a state derivative on the states and inputs of `model_exchange`, and the time;
+/// - at initialization an output (and a Model Exchange state or derivative) on every
+///   input and model parameter (the solver options change no output's definition), a
+///   calculated parameter on what it is made of.
 pub fn structure(spec: &Spec) -> Structure {
     let knowns: Vec<usize> = spec
         .variable
@@ -216,24 +221,33 @@ pub fn structure(spec: &Spec) -> Structure {
         })
         .map(|(i, _)| i)
         .collect();
+    let states = model_exchange::states(spec);
+    let time = spec
+        .variable
+        .iter()
+        .position(|v| v.causality == Causality::Independent)
+        .expect("checked by Spec::read");
+    let named = |v: &crate::spec::Variable| -> Vec<usize> {
+        v.depends_on
+            .iter()
+            .flatten()
+            .map(|d| model_exchange::position(spec, d))
+            .collect()
+    };
+    let sorted = |mut deps: Vec<usize>| {
+        deps.sort_unstable();
+        deps.dedup();
+        deps
+    };
     let mut outputs = Vec::new();
     let mut initial_unknowns = Vec::new();
     for (i, v) in spec.variable.iter().enumerate() {
         match v.causality {
             Causality::Output => {
-                outputs.push(i);
+                outputs.push((i, sorted([states.clone(), named(v)].concat())));
                 initial_unknowns.push((i, knowns.clone()));
             }
-            Causality::CalculatedParameter => {
-                let mut deps: Vec<usize> = v
-                    .depends_on
-                    .iter()
-                    .flatten()
-                    .map(|d| model_exchange::position(spec, d))
-                    .collect();
-                deps.sort_unstable();
-                initial_unknowns.push((i, deps));
-            }
+            Causality::CalculatedParameter => initial_unknowns.push((i, sorted(named(v)))),
             _ => {}
         }
     }
@@ -244,7 +258,7 @@ pub fn structure(spec: &Spec) -> Structure {
         .iter()
         .enumerate()
         .filter(|(_, v)| v.event_indicator)
-        .map(|(i, _)| i)
+        .map(|(i, _)| (i, sorted([states.clone(), vec![time]].concat())))
         .collect();
     Structure {
         outputs,

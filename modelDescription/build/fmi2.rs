@@ -113,8 +113,8 @@ fn index(position: usize) -> u32 {
 pub type Unknowns = Vec<(u32, Vec<u32>)>;
 
 /// The outputs, the state derivatives and the InitialUnknowns (`description::structure`)
-/// as 1-based indices. Outputs list no dependencies: FMI 2.0 then assumes every known.
-pub fn structure(spec: &Spec) -> (Vec<u32>, Unknowns, Unknowns) {
+/// as 1-based indices, each with its dependencies.
+pub fn structure(spec: &Spec) -> (Unknowns, Unknowns, Unknowns) {
     let Structure {
         outputs,
         derivatives,
@@ -127,7 +127,7 @@ pub fn structure(spec: &Spec) -> (Vec<u32>, Unknowns, Unknowns) {
             .collect()
     };
     (
-        outputs.into_iter().map(index).collect(),
+        indices(outputs),
         indices(derivatives),
         indices(initial_unknowns),
     )
@@ -136,12 +136,8 @@ pub fn structure(spec: &Spec) -> (Vec<u32>, Unknowns, Unknowns) {
 pub fn model_structure(w: &mut Writer, spec: &Spec) {
     let (outputs, derivatives, initial_unknowns) = structure(spec);
     w.open("ModelStructure", &[]);
-    w.open("Outputs", &[]);
-    for index in outputs {
-        w.empty("Unknown", &[attr("index", index)]);
-    }
-    w.close();
     for (list, unknowns) in [
+        ("Outputs", outputs),
         ("Derivatives", derivatives),
         ("InitialUnknowns", initial_unknowns),
     ] {
@@ -152,13 +148,22 @@ pub fn model_structure(w: &mut Writer, spec: &Spec) {
         }
         w.open(list, &[]);
         for (index, deps) in unknowns {
+            let kinds = vec![DEPENDENT; deps.len()].join(" ");
             let deps: Vec<String> = deps.iter().map(u32::to_string).collect();
             w.empty(
                 "Unknown",
-                &[attr("index", index), attr("dependencies", deps.join(" "))],
+                &[
+                    attr("index", index),
+                    attr("dependencies", deps.join(" ")),
+                    attr("dependenciesKind", kinds),
+                ],
             );
         }
         w.close();
     }
     w.close();
 }
+
+/// The kind of every declared dependency: no particular structure (docs/fmi.md,
+/// "Dependencies").
+pub const DEPENDENT: &str = "dependent";

@@ -180,11 +180,22 @@ pub fn structure(spec: &Spec) -> Vec<schema::VariableDependency> {
     let vr = |i: usize| spec.variable[i].vr;
     let unknown = |i: usize, deps: Option<Vec<usize>>| schema::Fmi3Unknown {
         value_reference: vr(i),
+        dependencies_kind: deps.as_ref().map(|d| {
+            AttrList(
+                d.iter()
+                    .map(|_| schema::DependenciesKind::Dependent)
+                    .collect(),
+            )
+        }),
         dependencies: deps.map(|d| AttrList(d.into_iter().map(vr).collect())),
         ..Default::default()
     };
     let mut lists = Vec::new();
-    lists.extend(outputs.into_iter().map(|i| List::Output(unknown(i, None))));
+    lists.extend(
+        outputs
+            .into_iter()
+            .map(|(i, d)| List::Output(unknown(i, Some(d)))),
+    );
     lists.extend(
         derivatives
             .into_iter()
@@ -198,7 +209,7 @@ pub fn structure(spec: &Spec) -> Vec<schema::VariableDependency> {
     lists.extend(
         event_indicators
             .into_iter()
-            .map(|i| List::EventIndicator(unknown(i, None))),
+            .map(|(i, d)| List::EventIndicator(unknown(i, Some(d)))),
     );
     lists
 }
@@ -215,11 +226,13 @@ fn model_structure(w: &mut Writer, spec: &Spec) {
             List::EventIndicator(u) => ("EventIndicator", u),
         };
         let deps = u.dependencies.as_ref().map(ToString::to_string);
+        let kinds = u.dependencies_kind.as_ref().map(ToString::to_string);
         w.empty(
             element,
             &[
                 attr("valueReference", u.value_reference),
                 optional("dependencies", deps),
+                optional("dependenciesKind", kinds),
             ],
         );
     }

@@ -93,9 +93,16 @@ pub fn dependencies(k: usize) -> (Vec<usize>, Option<&'static str>) {
 /// A variable (by position) with the variables it depends on, in ascending position.
 pub type Unknown = (usize, Vec<usize>);
 
-/// The state derivatives in state order, each on the states and inputs of `dependencies`.
+/// The state derivatives in state order, each on the states and inputs of `dependencies`,
+/// and a rate's derivative on the time too (the mesh phase in `meshPhase = time`, the
+/// transmission error and the torque ramp take it).
 pub fn derivatives(spec: &Spec) -> Vec<Unknown> {
     let order = derivatives_in_order(spec);
+    let time = spec
+        .variable
+        .iter()
+        .position(|v| v.causality == crate::spec::Causality::Independent)
+        .expect("checked by Spec::read");
     order
         .iter()
         .enumerate()
@@ -103,9 +110,20 @@ pub fn derivatives(spec: &Spec) -> Vec<Unknown> {
             let (states, input) = dependencies(k);
             let mut deps: Vec<usize> = states.iter().map(|&s| order[s].1).collect();
             deps.extend(input.map(|name| position(spec, name)));
+            if k >= order.len() / 2 {
+                deps.push(time);
+            }
             deps.sort_unstable();
             (derivative, deps)
         })
+        .collect()
+}
+
+/// The continuous states (positions) in state order; none without Model Exchange.
+pub fn states(spec: &Spec) -> Vec<usize> {
+    derivatives_in_order(spec)
+        .into_iter()
+        .map(|(_, s)| s)
         .collect()
 }
 

@@ -198,15 +198,15 @@ fn model_structure(spec: &Spec) -> schema::ModelStructure {
     let (outputs, derivatives, initial_unknowns) = crate::fmi2::structure(spec);
     let unknown = |(index, dependencies): (u32, Vec<u32>)| schema::Fmi2VariableDependency {
         index,
+        dependencies_kind: dependencies
+            .iter()
+            .map(|_| schema::DependenciesKind::Dependent)
+            .collect(),
         dependencies,
-        dependencies_kind: Vec::new(),
     };
     schema::ModelStructure {
         outputs: schema::Outputs {
-            unknowns: outputs
-                .into_iter()
-                .map(|i| unknown((i, Vec::new())))
-                .collect(),
+            unknowns: outputs.into_iter().map(unknown).collect(),
         },
         derivatives: schema::Derivatives {
             unknowns: derivatives.into_iter().map(unknown).collect(),

@@ -333,8 +333,12 @@ impl Spec {
             if v.field.is_some() && v.causality != Causality::Parameter {
                 return bad("only a parameter has a `field`");
             }
-            if v.depends_on.is_some() != (v.causality == Causality::CalculatedParameter) {
-                return bad("depends_on is given exactly for calculated parameters");
+            let declares = matches!(
+                v.causality,
+                Causality::CalculatedParameter | Causality::Output
+            );
+            if v.depends_on.is_some() != declares {
+                return bad("depends_on is given exactly for outputs and calculated parameters");
             }
             let continuous_local = v.causality == Causality::Local
                 && v.ty == Type::Real
@@ -362,13 +366,28 @@ impl Spec {
             return Err("variables.toml: FMI 3.0 needs exactly one independent variable".into());
         }
         for v in &self.variable {
+            // An output names what it depends on directly at a given state (the inputs that
+            // feed through, and the time where the time enters explicitly); a calculated
+            // parameter names the inputs and parameters it is made of.
+            let (allowed, what): (&[Causality], &str) = if v.causality == Causality::Output {
+                (
+                    &[Causality::Input, Causality::Independent],
+                    "input or the time",
+                )
+            } else {
+                (
+                    &[Causality::Input, Causality::Parameter],
+                    "input or parameter",
+                )
+            };
             for d in v.depends_on.iter().flatten() {
-                let known = self.variable.iter().any(|k| {
-                    &k.name == d && matches!(k.causality, Causality::Input | Causality::Parameter)
-                });
+                let known = self
+                    .variable
+                    .iter()
+                    .any(|k| &k.name == d && allowed.contains(&k.causality));
                 if !known {
                     return Err(format!(
-                        "variables.toml: variable {}: depends on {d}, which is no input or parameter",
+                        "variables.toml: variable {}: depends on {d}, which is no {what}",
                         v.name
                     ));
                 }

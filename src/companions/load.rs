@@ -54,7 +54,8 @@ impl CompanionModel for LoadFmu {
         let y = self.unit.state();
         let s = &self.unit.system;
         v[TIME] = self.unit.time();
-        v[SHAFT_TAU] = self.unit.shaft_torque();
+        // The torque at the speed the input holds now (the damper feeds it through).
+        v[SHAFT_TAU] = LoadSystem::shaft_torque(&s.params, &y, v[GEAR_W]);
         v[LOAD_W] = y[1];
         v[DRAG_TAU] = LoadSystem::drag(&s.params, y[1], s.stepped);
         v[SHAFT_TWIST] = y[0];

@@ -1,6 +1,6 @@
 //! DrivetrainMotor.fmu: `MotorUnit` with the pinion speed in, the shaft torque out.
 
-use crate::drivetrain::{MotorParams, MotorUnit, Shaft};
+use crate::drivetrain::{MotorParams, MotorSystem, MotorUnit, Shaft};
 use crate::fmi::companion::CompanionModel;
 
 /// The generated table of companions/motor/variables.toml.
@@ -52,7 +52,9 @@ impl CompanionModel for MotorFmu {
     fn outputs(&self, v: &mut [f64]) {
         let y = self.unit.state();
         v[TIME] = self.unit.time();
-        v[SHAFT_TAU] = self.unit.shaft_torque();
+        // The torque at the speed the input holds now, which a master may have set since
+        // the step: the shaft's damper feeds it through (docs/fmi.md, "Dependencies").
+        v[SHAFT_TAU] = MotorSystem::shaft_torque(&self.unit.system.params, &y, v[PINION_W]);
         v[ROTOR_W] = y[1];
         v[ROTOR_TAU] = self.unit.system.params.characteristic(y[1]);
         v[SHAFT_TWIST] = y[0];

@@ -148,6 +148,11 @@ impl<M: CompanionModel> CompanionInstance<M> {
         for (i, &value) in positions.into_iter().zip(values) {
             self.values[i] = value;
         }
+        // An output that an input feeds through (the shaft torques through their dampers)
+        // follows it at once; the model's own state is untouched until the next step.
+        if let Some(model) = &self.model {
+            model.outputs(&mut self.values);
+        }
         Ok(())
     }
 

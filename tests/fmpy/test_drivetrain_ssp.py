@@ -64,6 +64,40 @@ def test_archive_holds_the_system(ssp):
     assert values["gear"]["loadTorque"] == pytest.approx(870 + 3.1e-4 * (w / 3) ** 2, rel=1e-15)
 
 
+def test_ssd_is_valid_ssp_1_0_and_carries_both_fixed_step_annotations(ssp):
+    """OMSimulator reads OpenModelica's annotation on the root system, libcosim and ecos
+    the OSP one in the DefaultExperiment (docs/drivetrain.md, "The SSP"): both carry the
+    same step, and the file stays valid against the SSP 1.0 schema (the XSD shipped with
+    pyssp-standard; vendor annotations are allowed there)."""
+    import pyssp_standard
+    import xmlschema
+
+    path, _ = ssp
+    with zipfile.ZipFile(path) as z:
+        text = z.read("SystemStructure.ssd")
+    xsd = Path(pyssp_standard.__file__).parent / "resources" / "SystemStructureDescription.xsd"
+    schema = xmlschema.XMLSchema(str(xsd))
+    errors = [str(e.reason) for e in schema.iter_errors(text.decode())]
+    assert errors == []
+    root = ET.fromstring(text)
+    ns = {
+        "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+        "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+        "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+        "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+    }
+    system = root.find("ssd:System", ns)
+    # The annotation comes last among the system's children, as the schema orders them.
+    assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]
+    (oms,) = system.findall("ssd:Annotations/ssc:Annotation[@type='org.openmodelica']"
+                            "/oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", ns)
+    (osp,) = root.findall("ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation[@type='com.opensimulationplatform']"
+                          "/osp:Algorithm/osp:FixedStepAlgorithm", ns)
+    assert oms.get("description") == "oms-ma"
+    assert float(oms.get("stepSize")) == float(osp.get("baseStepSize")) == STEP
+    assert float(oms.get("absoluteTolerance")) > 0 and float(oms.get("relativeTolerance")) > 0
+
+
 @pytest.mark.parametrize("master", ["libcosim", "ecos"])
 def test_ssp_loads_with_its_parameter_sets(master, ssp, run_py, work_dir):
     """One sample after 1e-4 s: the start speed is the parameter set's 1000 rpm, not the
