@@ -6,14 +6,17 @@
 
 The motor's torque falls linearly with its speed (the usual torque-speed characteristic
 of an electric drive near its operating point), the load's torque rises with the square of
-its speed (a pump or fan on top of a constant resisting torque). Started below the mesh
-resonance, the surplus torque runs the drivetrain up through it (w_h = w_n, i.e. pinion
-speed w_n / z_p, about 6900 rpm with the paper's data) towards the speed where motor and
-load balance. The master is the plain explicit one most tools use: at every communication
+its speed (a pump or fan on top of a constant resisting torque). Started at 2000 rpm, the
+surplus torque runs the drivetrain up through the speed range of the mesh resonance
+towards the speed where motor and load balance: the dynamic factor peaks near 4800 rpm,
+the resonance of the coupled 12-degree-of-freedom model, well below the single-mesh
+estimate w_h = w_n (pinion speed w_n / z_p, 6895 rpm with the paper's data), where the
+run shows no peak. The master is the plain explicit one most tools use: at every communication
 point it reads the two speeds, evaluates both characteristics and holds the torques over
 the next step.
 
-Writes to results/drivetrain/ (or --out): drivetrain.csv, summary.json and
+Writes to results/drivetrain_runup/ (or --out; never into the repository's committed files):
+drivetrain.csv, summary.json and
 drivetrain_time.png, drivetrain_speed.png (speed, mesh force and dynamic factor against
 time and against speed). Needs examples/requirements.txt; the FMU comes from
 `cargo build --release` (target/fmu/DoubleHelicalGear.fmu).
@@ -241,7 +244,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     default_fmu = os.environ.get("DHG_FMU_PATH", str(REPO / "target" / "fmu" / "DoubleHelicalGear.fmu"))
     parser.add_argument("--fmu", default=default_fmu, help="the packaged FMU")
-    parser.add_argument("--out", default=str(REPO / "results" / "drivetrain"), help="output directory")
+    parser.add_argument("--out", default=str(REPO / "results" / "drivetrain_runup"), help="output directory")
     parser.add_argument("--start-rpm", type=float, default=2000.0, help="initial pinion speed")
     parser.add_argument("--duration", type=float, default=3.0, help="simulated time (s)")
     # 2e-5 s: at least 11 samples per mesh period up to 9000 rpm, so that the samples do

@@ -1,4 +1,4 @@
-"""Model Exchange against Co-Simulation at 6700 rpm: docs/figures/me_vs_cs.png.
+"""Model Exchange against Co-Simulation at 6700 rpm: results/me_vs_cs/me_vs_cs.png.
 
 The same FMU twice through fmpy: its Model Exchange interface integrated by CVode (the
 contact switches as state events, docs/fmi.md "Model Exchange"), and its Co-Simulation
@@ -7,13 +7,14 @@ normal force of the left helix over four mesh periods once contact loss has set 
 two runs overlaid, with the contact changes each one logged (logEvents) marked. Needs
 examples/requirements.txt; the FMU comes from `cargo build --release`.
 
-    python examples/me_vs_cs.py [--fmu PATH] [--out docs/figures/me_vs_cs.png]
+    python examples/me_vs_cs.py [--fmu PATH] [--out results/me_vs_cs/me_vs_cs.png]
                                 [--law 1|2|3] [--start 6e-3]
 """
 
 import argparse
 import math
 import re
+from pathlib import Path
 
 import matplotlib
 
@@ -63,7 +64,8 @@ def run(unzip_dir, md, fmi_type, law, stop, interval):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--fmu", default="target/fmu/DoubleHelicalGear.fmu")
-    parser.add_argument("--out", default="docs/figures/me_vs_cs.png")
+    parser.add_argument("--out", default="results/me_vs_cs/me_vs_cs.png",
+                        help="the figure (docs/figures/me_vs_cs.png only when regenerated on purpose)")
     parser.add_argument("--law", type=int, default=2, help="contactLaw: 1 paper, 2 kelvinVoigt, 3 noTension")
     parser.add_argument("--start", type=float, default=6e-3, help="start of the window (s)")
     args = parser.parse_args()
@@ -97,6 +99,7 @@ def main():
     ax.grid(alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.out, dpi=120)
     print(f"{args.out}: max |F_ME - F_CS| = {error:.2e} F_st; events ME {len(me_events)}, CS {len(cs_events)}")
 

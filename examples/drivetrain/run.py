@@ -21,6 +21,7 @@ passes when its errors stay within twice the study's first-order error at h.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -68,12 +69,28 @@ def run_master(master, ssp, step, duration, sample, out):
     return read_csv(out)
 
 
+def reference_command(binary):
+    """The given binary, else cargo (which builds the example when needed), else the one a
+    `cargo build --release --examples` left in target/; without any of them, say what to do."""
+    if binary:
+        if not Path(binary).is_file():
+            raise SystemExit(f"--reference-bin {binary}: no such file")
+        return [str(binary)]
+    if shutil.which("cargo"):
+        return ["cargo", "run", "--quiet", "--release", "--example", "drivetrain_reference", "--"]
+    built = REPO / "target" / "release" / "examples" / "drivetrain_reference"
+    if built.is_file():
+        return [str(built)]
+    raise SystemExit(
+        "the monolithic reference is a Rust example and cargo is not on the PATH: install Rust "
+        "(https://rustup.rs) and run again, or pass --reference-bin PATH to a drivetrain_reference "
+        "built elsewhere (`cargo build --release --examples` writes target/release/examples/drivetrain_reference)"
+    )
+
+
 def run_reference(binary, out, duration, sample):
     args = ["--out", str(out), "--duration", repr(duration), "--sample", repr(sample)]
-    if binary:
-        command = [str(binary), *args]
-    else:
-        command = ["cargo", "run", "--quiet", "--release", "--example", "drivetrain_reference", "--", *args]
+    command = [*reference_command(binary), *args]
     result = subprocess.run(command, cwd=REPO, capture_output=True, text=True)
     if result.returncode != 0:
         raise SystemExit(f"the reference failed:\n{result.stderr[-4000:]}")
