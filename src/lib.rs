@@ -22,6 +22,7 @@ pub mod drivetrain;
 pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;
+mod math;
 pub mod model;
 mod pair;
 pub mod resource_uri;

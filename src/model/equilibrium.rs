@@ -21,6 +21,7 @@
 use super::mesh::HAND;
 use super::{GearModel, GEAR, PINION};
 use super::{InitialState, Torques, N_DOF, N_STATES};
+use crate::math;
 use nalgebra::{DMatrix, DVector};
 
 impl GearModel {
@@ -52,7 +53,7 @@ impl GearModel {
     pub fn equilibrium_coordinates(&self, torques: Torques) -> Result<[f64; N_DOF], String> {
         let p = self.params();
         let geo = self.geometry();
-        let (sb, cb) = p.beta.sin_cos();
+        let (sb, cb) = math::sin_cos(p.beta);
         let (rb, rbg) = (geo.rb_pinion, geo.rb_gear);
         let (mp, mg, jp, jg) = (
             geo.m_pinion_half,

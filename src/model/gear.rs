@@ -7,6 +7,7 @@ use super::{
     ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION,
     ROTATION, TRANSLATION_Y, TRANSLATION_Z,
 };
+use crate::math;
 
 /// A torque input ramp: `at(t) = start + rate (t - t0)` (rates zero when the importer
 /// gives no derivative).
@@ -122,7 +123,7 @@ impl GearModel {
         params.validate()?;
         let geo = Geometry::new(&params);
         let p = &params;
-        let (sb, cb) = p.beta.sin_cos();
+        let (sb, cb) = math::sin_cos(p.beta);
         let mp = geo.m_pinion_half;
         let mg = geo.m_gear_half;
         let jp = geo.j_pinion_half;
@@ -130,8 +131,8 @@ impl GearModel {
         let wn = geo.w_n;
         let helix = |i: usize, phi_k: f64, e_m: f64, e_a: f64, phi_e: f64| {
             let ssb = HAND[i] * sb;
-            let (sin_k, cos_k) = phi_k.sin_cos();
-            let (sin_e, cos_e) = phi_e.sin_cos();
+            let (sin_k, cos_k) = math::sin_cos(phi_k);
+            let (sin_e, cos_e) = math::sin_cos(phi_e);
             HelixCoeffs {
                 ssb,
                 e_m,

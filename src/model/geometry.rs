@@ -1,6 +1,7 @@
 //! Quantities derived once from the parameters (docs/model.md section 2).
 
 use super::Params;
+use crate::math;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
@@ -30,12 +31,12 @@ impl Geometry {
     /// docs/model.md section 2. `params` should be valid (`Params::validate`); the formulas
     /// themselves do not check.
     pub fn new(params: &Params) -> Self {
-        let cos_beta = params.beta.cos();
-        let alpha_t = (params.alpha_n.tan() / cos_beta).atan();
+        let cos_beta = math::cos(params.beta);
+        let alpha_t = math::atan(math::tan(params.alpha_n) / cos_beta);
         let r_pinion = params.m_n * params.z_p as f64 / (2.0 * cos_beta);
         let r_gear = params.m_n * params.z_g as f64 / (2.0 * cos_beta);
-        let rb_pinion = r_pinion * alpha_t.cos();
-        let rb_gear = r_gear * alpha_t.cos();
+        let rb_pinion = r_pinion * math::cos(alpha_t);
+        let rb_gear = r_gear * math::cos(alpha_t);
         let m_pinion_half = params.m_p / 2.0;
         let m_gear_half = params.m_g / 2.0;
         let j_pinion_half = m_pinion_half * r_pinion * r_pinion / 2.0;

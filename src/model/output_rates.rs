@@ -5,6 +5,7 @@
 use super::mesh::{Meshes, HAND};
 use super::outputs::HelixOutputs;
 use super::{GearSystem, Outputs, N_STATES};
+use crate::math;
 
 /// The half-width of the central difference of the mesh quantities, in units of the
 /// shortest time scale of the model (1 / max(w_n, w_h)): their truncation error is about
@@ -43,7 +44,7 @@ impl GearSystem<'_> {
         let (ahead, behind) = (along(h), along(-h));
         let rate = |a: [f64; 2], b: [f64; 2], i: usize| (a[i] - b[i]) / (2.0 * h);
         let f_st = model.static_force(torques);
-        let (cos_b, sin_b) = (model.params().beta.cos(), model.params().beta.sin());
+        let (sin_b, cos_b) = math::sin_cos(model.params().beta);
         for (i, out) in rates.mesh.iter_mut().enumerate() {
             let force = rate(ahead.force, behind.force, i);
             *out = HelixOutputs {

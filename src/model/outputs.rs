@@ -2,6 +2,7 @@
 
 use super::mesh::{ContactModes, HAND};
 use super::{GearModel, Torques, GEAR, N_DOF, N_STATES, PINION, TRANSLATION_Y, TRANSLATION_Z};
+use crate::math;
 
 /// One helix mesh (index 0 = left, 1 = right).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -155,7 +156,7 @@ impl GearModel {
         let c = &self.coeffs;
         let p = &self.params;
         let geo = &self.geometry;
-        let sb = p.beta.sin();
+        let sb = math::sin(p.beta);
         let f_st = self.static_force(torques);
         let mut mesh = [HelixOutputs::default(); 2];
         let meshes = self.meshes(t, y, modes);

@@ -1,6 +1,7 @@
 //! Fast sine and cosine for the mesh phase (the right-hand side's only transcendental
 //! functions): measured in docs/decisions.md, "Performance".
 
+use crate::math;
 use crate::pair::Pair;
 
 /// Largest |x| taken by the inlined reduction of `sin_cos` (k = round(32 x / pi) < 2^27,
@@ -92,7 +93,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     // 1.5 * 2^52: adding it rounds to an integer, held in the low mantissa bits.
     const SHIFT: f64 = 6755399441055744.0;
     if !(x.abs() < FAST_TRIG_LIMIT) {
-        return x.sin_cos();
+        return math::sin_cos(x);
     }
     let shifted = x * INV_STEP + SHIFT;
     let index = (shifted.to_bits() & 63) as usize;

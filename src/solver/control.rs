@@ -1,5 +1,7 @@
 //! PI step-size control (Gustafsson; in the form of Hairer & Wanner's DOPRI5).
 
+use crate::math;
+
 /// Gains and limits of the controller. The defaults are tuned on the gear model
 /// (see docs/decisions.md, "ODE integrator").
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,14 +46,16 @@ impl Controller {
     /// `err_prev` is the error of the previous accepted step, updated here.
     /// After a rejection the step may not grow.
     ///
-    /// Two `powf` rather than one `exp` of the logarithms: the latter is 3% fewer
-    /// instructions on the paper's case but rounds differently, and that changed the
-    /// step sequence enough to move `solver_events`' count of rhs evaluations across
-    /// its bound (docs/decisions.md, "ODE integrator", Performance).
+    /// One `exp` of the logarithms, err^-alpha err_prev^beta = exp(beta ln err_prev -
+    /// alpha ln err), rather than two `powf`: with the one math library of every platform
+    /// (`crate::math`, libm) two `pow` cost 10% more instructions on the paper's case
+    /// than glibc's, `exp` and two `ln` less than that (docs/decisions.md, "One math
+    /// library on every platform").
     #[inline(always)]
     pub fn accepted(&self, h: f64, err: f64, err_prev: &mut f64, after_reject: bool) -> f64 {
         let err = err.max(ERR_FLOOR);
-        let gain = self.safety * err.powf(-self.alpha()) * err_prev.powf(self.beta);
+        let exponent = self.beta * math::ln(*err_prev) - self.alpha() * math::ln(err);
+        let gain = self.safety * math::exp(exponent);
         let gain = gain.clamp(self.shrink_limit, self.grow_limit);
         *err_prev = err;
         if after_reject {
@@ -63,7 +67,7 @@ impl Controller {
 
     /// Next attempt after a rejected step of size `h` with scaled error `err` (> 1).
     pub fn rejected(&self, h: f64, err: f64) -> f64 {
-        let gain = self.safety * err.powf(-self.alpha());
+        let gain = self.safety * math::powf(err, -self.alpha());
         h * gain.max(self.shrink_limit)
     }
 }

@@ -108,7 +108,7 @@ impl<const N: usize> Integrator<N> {
         let d2 = norm(&diff) / h0;
         let curvature = d1.max(d2);
         let h1 = if curvature.is_finite() && curvature > 1e-15 {
-            (0.01 / curvature).powf(0.2)
+            crate::math::powf(0.01 / curvature, 0.2)
         } else {
             (h0 * 1e-3).max(1e-6 * span)
         };
