@@ -73,7 +73,7 @@ fn interfaces(w: &mut Writer, spec: &Spec) {
             attr("needsExecutionTool", false),
             attr("canHandleVariableCommunicationStepSize", true),
             attr("canInterpolateInputs", true),
-            attr("maxOutputDerivativeOrder", 0),
+            attr("maxOutputDerivativeOrder", 1),
             attr("canRunAsynchronuously", false),
             attr("canBeInstantiatedOnlyOncePerProcess", false),
             attr("canNotUseMemoryManagementFunctions", true),

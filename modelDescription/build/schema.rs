@@ -21,7 +21,7 @@ fn co_simulation(model_identifier: &str) -> schema::CoSimulation {
         needs_execution_tool: Some(false),
         can_handle_variable_communication_step_size: Some(true),
         can_interpolate_inputs: Some(true),
-        max_output_derivative_order: Some(0),
+        max_output_derivative_order: Some(1),
         can_run_asynchronuously: Some(false),
         can_be_instantiated_only_once_per_process: Some(false),
         can_not_use_memory_management_functions: Some(true),

@@ -47,20 +47,22 @@ impl Run {
         }
     }
 
-    /// The time derivatives of the Float64 outputs `vrs` (order 1 only, `orders` of the
-    /// same length) at the state reached, into `out`: all checked before any is written.
+    /// The time derivatives of the Real (FMI 3.0: Float64, the `real` type's name in the
+    /// messages) outputs `vrs` (order 1 only, `orders` of the same length) at the state
+    /// reached, into `out`: all checked before any is written.
     pub fn output_derivatives(
         &mut self,
         vrs: &[u32],
         orders: &[i32],
         out: &mut [f64],
+        real: &str,
     ) -> Result<(), String> {
         let mut outputs = Vec::with_capacity(vrs.len());
         for (&vr, &order) in vrs.iter().zip(orders) {
             let v = table::lookup(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
             let Kind::RealOutput(output) = v.kind else {
                 return Err(format!(
-                    "{} (value reference {vr}) is no Float64 output: only outputs have \
+                    "{} (value reference {vr}) is no {real} output: only outputs have \
                      output derivatives",
                     v.name
                 ));

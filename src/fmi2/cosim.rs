@@ -1,7 +1,7 @@
 //! fmi2DoStep, the input derivatives and the status queries of Co-Simulation.
 
 use super::guard::{refused, status_query, with_instance, with_instance_hot};
-use crate::fmi::{self, refuse, Run, GET_VALUES, SET_VALUES, STATUS, STEPPING};
+use crate::fmi::{self, refuse, Run, OUTPUT_DERIVATIVES, SET_VALUES, STATUS, STEPPING};
 use fmi_sys::fmi2::*;
 
 #[cfg_attr(feature = "gear-fmu", no_mangle)]
@@ -47,16 +47,30 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     }
 }
 
+/// First derivatives of the Real outputs at the state reached (maxOutputDerivativeOrder
+/// = 1; docs/fmi.md, "Output derivatives"): the values of fmi3GetOutputDerivatives.
 #[cfg_attr(feature = "gear-fmu", no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
-    let message = "not provided (maxOutputDerivativeOrder = 0)";
-    unsafe { refused(c, "fmi2GetRealOutputDerivatives", GET_VALUES, message) }
+    const F: &str = "fmi2GetRealOutputDerivatives";
+    unsafe {
+        with_instance(c, F, OUTPUT_DERIVATIVES, |instance| {
+            let (Some(vrs), Some(orders), Some(out)) = (
+                fmi::slice(vr, nvr),
+                fmi::slice(order, nvr),
+                fmi::slice_mut(value, nvr),
+            ) else {
+                return refuse(instance, F, "NULL value reference, order or value array");
+            };
+            let result = instance.run.output_derivatives(vrs, orders, out, "Real");
+            fmi::answer(instance, F, result)
+        })
+    }
 }
 
 #[cfg_attr(feature = "gear-fmu", no_mangle)]

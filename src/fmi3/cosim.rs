@@ -199,7 +199,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
             ) else {
                 return refuse(instance, F, "NULL value reference, order or value array");
             };
-            let result = instance.run.output_derivatives(vrs, orders, out);
+            let result = instance.run.output_derivatives(vrs, orders, out, "Float64");
             fmi::answer(instance, F, result)
         })
     }

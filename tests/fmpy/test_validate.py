@@ -43,6 +43,8 @@ def test_capabilities_as_specified(model_description):
     assert cs.canGetAndSetFMUstate
     assert cs.canSerializeFMUstate
     assert cs.canInterpolateInputs
+    # fmi2GetRealOutputDerivatives: first derivatives of the Real outputs (docs/fmi.md).
+    assert cs.maxOutputDerivativeOrder == 1
     assert not cs.canBeInstantiatedOnlyOncePerProcess
     assert not cs.needsExecutionTool
 

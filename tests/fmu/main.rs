@@ -17,6 +17,7 @@ mod fmu_ldd;
 mod fmu_me_misuse;
 mod fmu_misuse;
 mod fmu_model_exchange;
+mod fmu_output_derivatives;
 mod fmu_rigid_body;
 mod fmu_state;
 mod fmu_threads;
