@@ -20,7 +20,7 @@ pub enum Toolchain {
 
 #[derive(Debug)]
 pub struct Platform {
-    /// The name in `DHG_PLATFORMS`, the same as the FMI 2.0 folder.
+    /// The name in `DHG_PLATFORMS`, the FMI 2.0 folder but for aarch64 (FMI 2.0 has none).
     pub name: &'static str,
     pub fmi2_folder: &'static str,
     /// The FMI 3.0 folder name, for the FMI 3.0 archive (docs/platforms.md).
@@ -33,9 +33,13 @@ pub struct Platform {
     pub toolchain: Toolchain,
     /// `strip` for this platform's object format.
     pub strip: &'static str,
+    /// `objdump` for it (tests/platforms reads exports, sections and symbol versions with
+    /// it; the build does not).
+    #[allow(dead_code)]
+    pub objdump: &'static str,
 }
 
-pub const PLATFORMS: [Platform; 2] = [
+pub const PLATFORMS: [Platform; 3] = [
     Platform {
         name: "linux64",
         fmi2_folder: "linux64",
@@ -45,6 +49,7 @@ pub const PLATFORMS: [Platform; 2] = [
         extension: "so",
         toolchain: Toolchain::ZigGlibc217,
         strip: "strip",
+        objdump: "objdump",
     },
     Platform {
         name: "win64",
@@ -55,6 +60,20 @@ pub const PLATFORMS: [Platform; 2] = [
         extension: "dll",
         toolchain: Toolchain::Mingw,
         strip: "x86_64-w64-mingw32-strip",
+        objdump: "x86_64-w64-mingw32-objdump",
+    },
+    // FMI 2.0 names no ARM folder: `aarch64-linux`, as the Reference-FMUs and fmpy
+    // (docs/platforms.md). The name in DHG_PLATFORMS is `linux-aarch64`.
+    Platform {
+        name: "linux-aarch64",
+        fmi2_folder: "aarch64-linux",
+        fmi3_folder: "aarch64-linux",
+        triple: "aarch64-unknown-linux-gnu",
+        built_file: "libdouble_helical_gear.so",
+        extension: "so",
+        toolchain: Toolchain::ZigGlibc217,
+        strip: "aarch64-linux-gnu-strip",
+        objdump: "aarch64-linux-gnu-objdump",
     },
 ];
 
@@ -130,10 +149,10 @@ pub fn check_tools(platform: &Platform, target: &Path) -> Result<(), String> {
     if !runs(Command::new(platform.strip).arg("--version")) {
         return Err(missing(
             platform.strip,
-            if platform.toolchain == Toolchain::Mingw {
-                "`apt-get install binutils-mingw-w64-x86-64`"
-            } else {
-                "`apt-get install binutils`"
+            match platform.strip {
+                "x86_64-w64-mingw32-strip" => "`apt-get install binutils-mingw-w64-x86-64`",
+                "aarch64-linux-gnu-strip" => "`apt-get install binutils-aarch64-linux-gnu`",
+                _ => "`apt-get install binutils`",
             },
         ));
     }

@@ -1,5 +1,6 @@
-//! Each packaged binary as an object file: its exports, size, debug information, glibc
-//! symbol versions (ELF, `objdump -T`) and imported DLLs (PE, mingw `objdump -p`).
+//! Each packaged binary as an object file: its exports, size, debug information, ELF
+//! machine and glibc symbol versions (ELF, `objdump -T`) and imported DLLs (PE, mingw
+//! `objdump -p`), each read with the platform's own objdump (the table's `objdump`).
 
 use crate::platforms::{Platform, Toolchain, GLIBC_BASELINE};
 use crate::{needs_cross, Archive};
@@ -76,10 +77,7 @@ const WINDOWS_SYSTEM_DLLS: [&str; 7] = [
 ];
 
 fn objdump(platform: &Platform) -> &'static str {
-    match platform.toolchain {
-        Toolchain::Mingw => "x86_64-w64-mingw32-objdump",
-        Toolchain::ZigGlibc217 => "objdump",
-    }
+    platform.objdump
 }
 
 fn run(tool: &str, args: &[&str], file: &Path) -> String {
@@ -88,7 +86,7 @@ fn run(tool: &str, args: &[&str], file: &Path) -> String {
         .arg(file)
         .output()
         .unwrap_or_else(|e| {
-            panic!("cannot run {tool} ({e}): install binutils (objdump) or binutils-mingw-w64-x86-64 (x86_64-w64-mingw32-objdump)")
+            panic!("cannot run {tool} ({e}): install binutils (objdump), binutils-mingw-w64-x86-64 (x86_64-w64-mingw32-objdump) or binutils-aarch64-linux-gnu (aarch64-linux-gnu-objdump)")
         });
     assert!(
         output.status.success(),
@@ -232,40 +230,97 @@ fn glibc_versions(listing: &str) -> Vec<Vec<u32>> {
         .collect()
 }
 
-#[test]
-fn linux_binary_needs_glibc_2_17_at_most() {
-    let archive = Archive::get();
-    let Some(platform) = archive.platform("linux64") else {
-        return needs_cross("the glibc baseline (no linux64 binary)");
-    };
-    let listing = run("objdump", &["-T"], &archive.binary(platform));
+/// The highest `GLIBC_x.y` a binary needs, as text, and how many versioned references.
+fn highest_glibc(platform: &Platform, file: &Path) -> (Vec<u32>, String, usize) {
+    let listing = run(objdump(platform), &["-T"], file);
     let versions = glibc_versions(&listing);
     let highest = versions
         .iter()
         .max()
-        .expect("the binary needs versioned glibc symbols");
+        .expect("the binary needs versioned glibc symbols")
+        .clone();
     let text = highest
         .iter()
         .map(u32::to_string)
         .collect::<Vec<_>>()
         .join(".");
-    println!(
-        "linux64 needs GLIBC_{text} at most ({} versioned references)",
-        versions.len()
-    );
-    if !archive.cross {
-        return needs_cross(&format!(
-            "the glibc {GLIBC_BASELINE} baseline (native build: GLIBC_{text})"
-        ));
+    (highest, text, versions.len())
+}
+
+#[test]
+fn linux_binaries_need_glibc_2_17_at_most() {
+    let archive = Archive::get();
+    let linux: Vec<&Platform> = archive
+        .platforms
+        .iter()
+        .copied()
+        .filter(|p| p.toolchain == Toolchain::ZigGlibc217)
+        .collect();
+    if linux.is_empty() {
+        return needs_cross("the glibc baseline (no Linux binary)");
     }
     let baseline: Vec<u32> = GLIBC_BASELINE
         .split('.')
         .map(|p| p.parse().unwrap())
         .collect();
-    assert!(
-        highest <= &baseline,
-        "linux64 needs GLIBC_{text} > {GLIBC_BASELINE}"
-    );
+    for platform in linux {
+        let (highest, text, count) = highest_glibc(platform, &archive.binary(platform));
+        println!(
+            "{} needs GLIBC_{text} at most ({count} versioned references)",
+            platform.name
+        );
+        if !archive.cross {
+            needs_cross(&format!(
+                "the glibc {GLIBC_BASELINE} baseline (native build: GLIBC_{text})"
+            ));
+            continue;
+        }
+        assert!(
+            highest <= baseline,
+            "{} needs GLIBC_{text} > {GLIBC_BASELINE}",
+            platform.name
+        );
+    }
+}
+
+/// `e_machine` of the ELF header: 62 x86-64, 183 AArch64 (little-endian, offset 18).
+fn elf_machine(file: &Path) -> u16 {
+    let bytes = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    assert_eq!(&bytes[..4], b"\x7fELF", "{} is no ELF file", file.display());
+    assert_eq!(bytes[4], 2, "{}: not a 64-bit ELF file", file.display());
+    assert_eq!(bytes[5], 1, "{}: not little-endian", file.display());
+    u16::from_le_bytes([bytes[18], bytes[19]])
+}
+
+#[test]
+fn linux_binaries_are_built_for_their_machine() {
+    let archive = Archive::get();
+    for platform in &archive.platforms {
+        let expected = match platform.triple {
+            "x86_64-unknown-linux-gnu" => 62,
+            "aarch64-unknown-linux-gnu" => 183,
+            _ => continue,
+        };
+        let file = archive.binary(platform);
+        let machine = elf_machine(&file);
+        let header = run(objdump(platform), &["-f"], &file);
+        let architecture = header
+            .lines()
+            .find_map(|l| l.strip_prefix("architecture: "))
+            .unwrap_or("?")
+            .split(',')
+            .next()
+            .unwrap_or("?")
+            .to_owned();
+        println!(
+            "{}: ELF machine {machine}, objdump architecture {architecture}",
+            platform.name
+        );
+        assert_eq!(machine, expected, "{}", file.display());
+    }
+    if archive.platform("linux-aarch64").is_none() {
+        needs_cross("the aarch64 binary's machine");
+    }
 }
 
 #[test]

@@ -1,14 +1,17 @@
 //! The packaged archives and their platforms (docs/platforms.md): what the archive carries,
-//! what fmpy sees in it, the symbols, sizes and glibc baseline of each binary, and the
-//! paper's case run by a small C host against the Linux binary and, under Wine, against
-//! the Windows binary; the FMI 3.0 archive's entries (`fmi3`).
+//! what fmpy sees in it, the symbols, sizes, ELF machine and glibc baseline of each
+//! binary, and a small C host run against each: natively on linux64, under Wine on win64,
+//! under qemu-aarch64 on linux-aarch64 (`hosts`), with the same bits on all three
+//! (`bits`); the FMI 3.0 archive's entries (`fmi3`).
 //!
 //! build.rs tells what it packaged (`DHG_PACKAGED_PLATFORMS`, `DHG_PACKAGED_BY`). With
-//! `DHG_PLATFORMS=linux64,win64` every check applies; without it the archive holds the
-//! native build alone, and the checks that need the cross-built binaries (glibc 2.17
-//! baseline, win64, Wine) print that they need `DHG_PLATFORMS` and check nothing.
+//! `DHG_PLATFORMS=linux64,win64,linux-aarch64` every check applies; without it the
+//! archive holds the native build alone, and the checks that need the cross-built
+//! binaries (glibc 2.17 baseline, win64, aarch64, Wine, qemu) print that they need
+//! `DHG_PLATFORMS` and check nothing.
 
 mod binaries;
+mod bits;
 // The FMI 3.0 functions by name (the call-sequence harness's table).
 #[allow(dead_code)]
 #[path = "../support/reliability/exports3.rs"]
@@ -81,7 +84,7 @@ pub fn archive_name(platform: &Platform) -> String {
 pub fn needs_cross(what: &str) {
     println!(
         "SKIPPED {what}: the archive holds the native build only; \
-         DHG_PLATFORMS=linux64,win64 cargo test --release --test platforms checks it (docs/platforms.md)"
+         DHG_PLATFORMS=linux64,win64,linux-aarch64 cargo test --release --test platforms checks it (docs/platforms.md)"
     );
 }
 
@@ -152,13 +155,13 @@ fn archive_carries_each_packaged_binary_and_nothing_else() {
         );
     }
     if archive.cross {
-        for name in ["linux64", "win64"] {
+        for name in ["linux64", "win64", "linux-aarch64"] {
             if archive.platform(name).is_none() {
                 println!("note: DHG_PLATFORMS did not ask for {name}");
             }
         }
     } else {
-        needs_cross("the win64 binary");
+        needs_cross("the win64 and aarch64 binaries");
     }
     println!("archive {}: {binaries:?}", archive.fmu.display());
 }
@@ -170,6 +173,13 @@ fn dhg_platforms_is_parsed_strictly() {
             .map(|list| list.map(|l| l.iter().map(|p| p.name).collect::<Vec<_>>()))
     };
     assert_eq!(names("linux64,win64"), Ok(Some(vec!["linux64", "win64"])));
+    assert_eq!(
+        names("linux-aarch64,linux64,win64"),
+        Ok(Some(vec!["linux-aarch64", "linux64", "win64"]))
+    );
+    assert!(names("aarch64-linux")
+        .unwrap_err()
+        .contains("unknown platform \"aarch64-linux\""));
     assert_eq!(
         names(" win64 , linux64 "),
         Ok(Some(vec!["win64", "linux64"]))
@@ -195,7 +205,8 @@ fn dhg_platforms_is_parsed_strictly() {
         table,
         [
             ("linux64", "x86_64-linux", "so"),
-            ("win64", "x86_64-windows", "dll")
+            ("win64", "x86_64-windows", "dll"),
+            ("aarch64-linux", "aarch64-linux", "so")
         ]
     );
 }
@@ -214,13 +225,18 @@ fn fmi3_archive_names_come_from_the_same_table() {
     };
     assert_eq!(
         names(|p| p.fmi2_folder),
-        ["binaries/linux64/M.so", "binaries/win64/M.dll"]
+        [
+            "binaries/linux64/M.so",
+            "binaries/win64/M.dll",
+            "binaries/aarch64-linux/M.so"
+        ]
     );
     assert_eq!(
         names(|p| p.fmi3_folder),
         [
             "binaries/x86_64-linux/M.so",
-            "binaries/x86_64-windows/M.dll"
+            "binaries/x86_64-windows/M.dll",
+            "binaries/aarch64-linux/M.so"
         ]
     );
 }
