@@ -1,5 +1,8 @@
 //! What fmpy (the pinned version of `tests/requirements.txt`) sees in the archive:
-//! `fmpy info` and `fmpy.supported_platforms` list exactly the packaged platforms.
+//! `fmpy info` and `fmpy.supported_platforms` list exactly the packaged platforms that
+//! fmpy knows. fmpy 0.3.32 knows no ARM Linux folder (its `supported_platforms` looks for
+//! `linux32`/`linux64`/`i686-linux`/`x86_64-linux` only), so the `aarch64-linux` binary
+//! is packaged but not listed (docs/platforms.md, "fmpy and aarch64").
 //!
 //! The Python is the fmpy suite's `<target dir>/pyenv` when it has fmpy (tests/fmu/fmpy_suite.rs
 //! makes it), else a small venv `<target dir>/pyenv-platforms` with fmpy alone, pinned to
@@ -78,8 +81,15 @@ fn fmpy_lists_the_packaged_platforms() {
     let archive = Archive::get();
     let target = archive.work.parent().expect("<target dir>");
     let python = python(target);
-    let mut expected: Vec<&str> = archive.platforms.iter().map(|p| p.fmi2_folder).collect();
+    // The platforms fmpy 0.3.32's `supported_platforms` can name.
+    const FMPY_KNOWS: [&str; 5] = ["darwin64", "linux32", "linux64", "win32", "win64"];
+    let mut expected: Vec<&str> = (archive.platforms.iter().map(|p| p.fmi2_folder))
+        .filter(|folder| FMPY_KNOWS.contains(folder))
+        .collect();
     expected.sort_unstable();
+    let unknown: Vec<&str> = (archive.platforms.iter().map(|p| p.fmi2_folder))
+        .filter(|folder| !FMPY_KNOWS.contains(folder))
+        .collect();
 
     let script = "import sys, fmpy\n\
                   md = fmpy.read_model_description(sys.argv[1])\n\
@@ -132,7 +142,10 @@ fn fmpy_lists_the_packaged_platforms() {
         .collect();
     listed.sort_unstable();
     assert_eq!(listed, expected, "fmpy info: {line}");
-    println!("fmpy info: {}", line.trim());
+    println!(
+        "fmpy info: {}; packaged but unknown to fmpy 0.3.32: {unknown:?}",
+        line.trim()
+    );
     if !archive.cross {
         crate::needs_cross("fmpy listing win64");
     }

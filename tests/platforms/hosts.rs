@@ -182,6 +182,9 @@ fn launcher(platform: &str, exe: &Path) -> (Command, &'static str) {
     match platform {
         "win64" => {
             let prefix = Archive::get().work.join("wine-prefix");
+            // Made once, by the first test that needs it (the tests run in parallel).
+            static BOOTED: Mutex<()> = Mutex::new(());
+            let _booting = BOOTED.lock().unwrap_or_else(|e| e.into_inner());
             if !prefix.join("system.reg").is_file() {
                 let mut boot = wine(&prefix);
                 boot.arg("wineboot").arg("-i");
