@@ -3,51 +3,54 @@
 //! target, so that Linux, Windows and aarch64 compute the same bits (`f64::sin` and the
 //! like call the platform's C library, which differs in the last bit between glibc and
 //! mingw's CRT). docs/decisions.md, "One math library on every platform".
+//! Each function is one out-of-line copy (`inline(never)`): inlined, libm's argument
+//! reduction would be copied into every instance of the right-hand side (the fast
+//! trigonometry's fallback beyond 1.3e7 rad); no caller is hot enough to miss the call.
 
 /// sin(x).
-#[inline]
+#[inline(never)]
 pub fn sin(x: f64) -> f64 {
     libm::sin(x)
 }
 
 /// cos(x).
-#[inline]
+#[inline(never)]
 pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 
 /// (sin x, cos x).
-#[inline]
+#[inline(never)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
 }
 
 /// tan(x).
-#[inline]
+#[inline(never)]
 pub fn tan(x: f64) -> f64 {
     libm::tan(x)
 }
 
 /// atan(x).
-#[inline]
+#[inline(never)]
 pub fn atan(x: f64) -> f64 {
     libm::atan(x)
 }
 
 /// x^y.
-#[inline]
+#[inline(never)]
 pub fn powf(x: f64, y: f64) -> f64 {
     libm::pow(x, y)
 }
 
 /// e^x.
-#[inline]
+#[inline(never)]
 pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
 /// The natural logarithm.
-#[inline]
+#[inline(never)]
 pub fn ln(x: f64) -> f64 {
     libm::log(x)
 }

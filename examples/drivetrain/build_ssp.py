@@ -12,7 +12,9 @@ FMU's modelDescription.xml. Standard library only.
 """
 
 import argparse
+import io
 import math
+import re
 import tomllib
 import xml.etree.ElementTree as ET
 import zipfile
@@ -71,6 +73,33 @@ def start_values(system, fmus):
     motor["pinion.w"] = w_p
     load["gear.w"] = w_g
     return components
+
+
+def with_start_values(fmu, values):
+    """The FMU's archive with `values` as its start values, so that a master which
+    applies no parameter set (ecos without a set named at init) runs the same system:
+    resources/start_values.txt, which the binary sets over its built-in start values at
+    instantiation (src/fmi/start_values.rs), and the same values as the start attributes
+    of its modelDescription.xml (docs/drivetrain.md, "One SSP for every master")."""
+    def start(match):
+        element, name = match.group(0), match.group(1)
+        if name not in values:
+            return element
+        done = re.subn(r'(<Real\b[^>]*?\bstart=")[^"]*"', lambda m: f'{m.group(1)}{values[name]!r}"', element, 1)
+        if done[1] != 1:
+            raise SystemExit(f"{fmu.name}: {name} has no Real start value to set")
+        return done[0]
+    out = io.BytesIO()
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                xml = re.sub(r'<ScalarVariable\s+name="([^"]*)".*?</ScalarVariable>', start, data.decode(), flags=re.S)
+                data = xml.encode()
+            dst.writestr(item, data)
+        lines = "".join(f"{k} = {v!r}\n" for k, v in values.items())
+        dst.writestr("resources/start_values.txt", f"# the system's start values ({SYSTEM.name})\n{lines}")
+    return out.getvalue()
 
 
 def ssv(name, values):
@@ -158,7 +187,7 @@ def build(fmu_dir=REPO / "target" / "fmu", out=REPO / "target" / "drivetrain" / 
         z.writestr("SystemStructure.ssd", ssd(system, fmus, step))
         for c in system["component"]:
             z.writestr(f"resources/{c['name']}.ssv", ssv(PARAMETER_SET, values[c["name"]]))
-            z.write(fmus[c["name"]], f"resources/{c['fmu']}")
+            z.writestr(f"resources/{c['fmu']}", with_start_values(fmus[c["name"]], values[c["name"]]))
     partial.replace(out)
     return out, values
 

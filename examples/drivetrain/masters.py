@@ -1,7 +1,9 @@
 """The two co-simulation masters on the drivetrain's SSP, each in its own process
 (examples/drivetrain/run.py starts them; docs/drivetrain.md, "The masters").
 
-    python masters.py libcosim|ecos SSP STEP DURATION SAMPLE CSV
+    python masters.py libcosim|ecos|ecos-unnamed SSP STEP DURATION SAMPLE CSV
+
+ecos-unnamed: ecos initialized without naming a parameter set (it applies none).
 
 libcosim (libcosimpy 0.0.6) aborts the process on an FMU error during initialization and
 ecos (ecospy 0.7.2) leaves a /tmp/ecos_ssp_* folder per archive it loads: a subprocess
@@ -61,7 +63,7 @@ def run_libcosim(ssp, step, duration, sample):
     return rows
 
 
-def run_ecos(ssp, step, duration, sample):
+def run_ecos(ssp, step, duration, sample, parameter_set="drivetrain"):
     # ecospy's library needs TBB's symbols loaded globally before it is imported.
     for path in glob.glob(os.path.join(sys.prefix, "lib", "libtbb.so.12")):
         ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
@@ -69,7 +71,7 @@ def run_ecos(ssp, step, duration, sample):
 
     rows = []
     with EcosSimulation(ssp_path=ssp, step_size=step) as sim:
-        if not sim.init(parameter_set="drivetrain"):
+        if not (sim.init(parameter_set=parameter_set) if parameter_set else sim.init()):
             raise SystemExit("ecos: init failed")
         for t in sample_times(duration, sample):
             # ecos sums its steps and stops at the last step that does not pass the
@@ -82,7 +84,8 @@ def run_ecos(ssp, step, duration, sample):
 
 def main(argv):
     master, ssp, step, duration, sample, out = argv
-    run = {"libcosim": run_libcosim, "ecos": run_ecos}[master]
+    unnamed = lambda *args: run_ecos(*args, parameter_set=None)  # noqa: E731
+    run = {"libcosim": run_libcosim, "ecos": run_ecos, "ecos-unnamed": unnamed}[master]
     rows = run(os.path.abspath(ssp), float(step), float(duration), float(sample))
     with open(out, "w", newline="") as f:
         writer = csv.writer(f)

@@ -256,8 +256,14 @@ pub fn cross_command(platform: &Platform, target: &Path) -> Result<Command, Stri
         Toolchain::Mingw => {
             let triple_var = platform.triple.replace('-', "_");
             let upper = triple_var.to_uppercase();
+            // `cargo rustc --crate-type cdylib`: the DLL alone, not with the rlib of
+            // Cargo.toml's crate types. Built together with the rlib, every public
+            // function of a dependency stayed in the DLL (mingw's ld keeps them): all of
+            // libm, 72 kB, which took the DLL past 1.5 MB (docs/decisions.md,
+            // "Platforms"). The caller's `--lib` selects the target as for `build`.
             command
-                .arg("build")
+                .arg("rustc")
+                .args(["--crate-type", "cdylib"])
                 .arg("--target")
                 .arg(platform.triple)
                 .env(

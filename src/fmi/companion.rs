@@ -87,13 +87,33 @@ impl<M: CompanionModel> CompanionInstance<M> {
         }
     }
 
-    /// fmi2Reset: the start values, no model, instantiated (the host is kept).
+    /// A new instance with the archive's start values (`Host::start_values`) set over
+    /// the built-in ones; an unknown name or a value the variable refuses is an error.
+    pub fn starting(host: Host) -> Result<Self, String> {
+        let mut instance = Self::new(host);
+        instance.apply_start_values()?;
+        Ok(instance)
+    }
+
+    fn apply_start_values(&mut self) -> Result<(), String> {
+        let file = super::start_values::FILE;
+        for (name, value) in self.host.start_values.clone() {
+            let v = (M::VARIABLES.iter().find(|v| v.name == name))
+                .ok_or_else(|| format!("{file}: {name} is no variable of {}", M::MODEL_NAME))?;
+            (self.set_real(&[v.vr], &[value])).map_err(|e| format!("{file}: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// fmi2Reset: the start values (the archive's, checked at instantiation), no model,
+    /// instantiated (the host is kept).
     pub fn reset(&mut self) {
         self.state = ModelState::Instantiated;
         self.values = M::VARIABLES.iter().map(|v| v.start).collect();
         self.start_time = 0.0;
         self.time = 0.0;
         self.model = None;
+        let _ = self.apply_start_values();
     }
 
     /// The start time (finite); the stop time, when defined, not before it.

@@ -2,11 +2,13 @@
 //! resource folder, and the log categories it enabled) and its `Run` (everything a saved
 //! FMU state holds). No globals, so instances are independent.
 
-use super::access::CheckedReferences;
+use super::access::{CheckedReferences, Value};
 use super::cache::Cache;
 use super::machine::{Interface, ModelState, Status, Version};
 use super::model_exchange::Me;
+use super::start_values;
 use super::table::Category;
+use super::table::Family;
 use super::table::{self, Kind, Start};
 use super::values::{self, Setup};
 use crate::model::{Params, Torques};
@@ -89,6 +91,9 @@ pub struct Host {
     pub version: Version,
     /// FMI 3.0 Co-Simulation: what the master allowed at instantiation.
     pub step_options: StepOptions,
+    /// The archive's own start values (`resources/start_values.txt`, read at
+    /// instantiation: `read_start_values`), set over the built-in ones.
+    pub start_values: Vec<(String, f64)>,
 }
 
 /// FMI 3.0 Co-Simulation: how `fmi3DoStep` may treat a contact change inside a step
@@ -119,7 +124,18 @@ impl Host {
             categories,
             version: Version::Fmi2,
             step_options: StepOptions::default(),
+            start_values: Vec::new(),
         }
+    }
+
+    /// Reads the archive's start values from the resources (none without the file);
+    /// a message for the log, empty when there are none.
+    pub fn read_start_values(&mut self) -> Result<String, String> {
+        self.start_values = start_values::read(self.resource_dir.as_deref())?;
+        Ok(match self.start_values.len() {
+            0 => String::new(),
+            n => format!("; {n} start values from {}", start_values::FILE),
+        })
     }
 
     /// An FMI 3.0 host (`step_options`: Co-Simulation's, else the default).
@@ -300,10 +316,34 @@ impl Instance {
         }
     }
 
-    /// fmi2Reset: back to the just-instantiated state with the start values; the host
-    /// (name, logger, logging categories) and the interface stay.
+    /// A new instance with the archive's start values (`Host::start_values`) set over
+    /// the built-in ones; an unknown name or a value the variable refuses is an error.
+    pub fn starting(host: Host, interface: Interface) -> Result<Instance, String> {
+        let mut instance = Instance::for_interface(host, interface);
+        instance.apply_start_values()?;
+        Ok(instance)
+    }
+
+    fn apply_start_values(&mut self) -> Result<(), String> {
+        let file = start_values::FILE;
+        for (name, value) in &self.host.start_values {
+            let v = (table::VARIABLES.iter().find(|v| v.name == name))
+                .ok_or_else(|| format!("{file}: {name} is no variable of this FMU"))?;
+            let version = self.host.version;
+            (self
+                .run
+                .set(version, Family::Real, &[v.vr], &[*value], Value::Real))
+            .map_err(|e| format!("{file}: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// fmi2Reset: back to the just-instantiated state with the start values (the
+    /// archive's, checked at instantiation); the host (name, logger, logging categories)
+    /// and the interface stay.
     pub fn reset(&mut self) {
         self.run = Run::new(self.run.interface);
+        let _ = self.apply_start_values();
     }
 }
 

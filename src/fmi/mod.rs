@@ -18,6 +18,7 @@ mod guard;
 mod instance;
 mod machine;
 mod model_exchange;
+pub mod start_values;
 pub mod state_calls;
 mod step_events;
 pub mod table;

@@ -161,3 +161,42 @@ fn references_are_checked_again_when_they_change() {
         .expect("the same twelve Reals");
     assert_eq!((out[0], out[5], out[11]), (p.k_ma, p.k_mn, p.k_mn));
 }
+
+/// The archive's `resources/start_values.txt` is set over the built-in start values at
+/// instantiation and again at reset; an unknown name or a fixed output is refused.
+#[test]
+fn start_values_of_the_resources_are_the_instances_start() {
+    let dir = std::env::temp_dir().join(format!("dhg-start-values-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(super::start_values::FILE);
+    let host = |text: &str| {
+        std::fs::write(&file, text).unwrap();
+        let mut host = Host::new(
+            c"unit".to_owned(),
+            Some(dir.clone()),
+            Box::new(Silent),
+            false,
+        );
+        host.read_start_values().map(|note| (host, note))
+    };
+    let (h, note) = host("speed = 104.5\nmotorTorque = 250.0 # the shaft's\n").unwrap();
+    assert_eq!(note, "; 2 start values from start_values.txt");
+    let mut instance = Instance::starting(h, super::Interface::CoSimulation).unwrap();
+    assert_eq!(instance.run.setup.params.speed, 104.5);
+    assert_eq!(instance.run.setup.torques.motor, 250.0);
+    instance.run.setup.params.speed = 1.0;
+    instance.reset();
+    assert_eq!(instance.run.setup.params.speed, 104.5);
+    let (h, _) = host("nonsense = 1").unwrap();
+    let e = Instance::starting(h, super::Interface::CoSimulation)
+        .err()
+        .unwrap();
+    assert_eq!(e, "start_values.txt: nonsense is no variable of this FMU");
+    let (h, _) = host("mesh.left.F = 1").unwrap();
+    let e = Instance::starting(h, super::Interface::CoSimulation)
+        .err()
+        .unwrap();
+    assert!(e.contains("is an output: it cannot be set"), "{e}");
+    assert!(host("speed: 3").err().unwrap().contains("line 1"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

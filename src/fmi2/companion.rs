@@ -41,7 +41,9 @@ pub unsafe fn instantiate<M: CompanionModel>(args: InstantiateArgs) -> fmi2Compo
             M::MODEL_NAME
         )),
     };
-    let make = |host, _| Box::into_raw(Box::new(Instance::<M>::new(host))) as fmi2Component;
+    let make = |host, _| {
+        Instance::<M>::starting(host).map(|i| Box::into_raw(Box::new(i)) as fmi2Component)
+    };
     unsafe { lifecycle::instantiate(args, M::GUID, interface_of, make) }
 }
 

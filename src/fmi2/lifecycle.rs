@@ -53,7 +53,7 @@ pub unsafe fn instantiate(
     args: InstantiateArgs,
     guid: &str,
     interface_of: impl FnOnce(fmi2Type) -> Result<Interface, String>,
-    make: impl FnOnce(Host, Interface) -> fmi2Component,
+    make: impl FnOnce(Host, Interface) -> Result<fmi2Component, String>,
 ) -> fmi2Component {
     if args.functions.is_null() {
         return std::ptr::null_mut();
@@ -81,20 +81,23 @@ pub unsafe fn instantiate(
         } else {
             parse_file_uri(&unsafe { CStr::from_ptr(location) }.to_string_lossy())
         };
-        let host = Host::new(
+        let mut host = Host::new(
             name,
             resource.as_ref().ok().cloned(),
             Box::new(logger()),
             args.logging_on != 0,
         );
+        let starts = host
+            .read_start_values()
+            .map_err(|e| format!("fmi2Instantiate: {e}"))?;
         let note = match (&resource, &host.resource_dir) {
             (Err(message), _) => message.clone(),
-            (Ok(_), Some(dir)) => format!("resources in {}", dir.display()),
+            (Ok(_), Some(dir)) => format!("resources in {}{starts}", dir.display()),
             (Ok(_), None) => String::new(),
         };
         let message = format!("fmi2Instantiate ({}): {note}", interface.name());
         host.log(Status::Ok, Category::All, &message);
-        Ok(make(host, interface))
+        make(host, interface).map_err(|e| format!("fmi2Instantiate: {e}"))
     });
     let fail = |message: &str| {
         let name = match args.instance_name.is_null() {
@@ -138,7 +141,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         )),
     };
     let make = |host, interface| {
-        Box::into_raw(Box::new(Instance::for_interface(host, interface))) as fmi2Component
+        let instance = Instance::starting(host, interface)?;
+        Ok(Box::into_raw(Box::new(instance)) as fmi2Component)
     };
     unsafe { instantiate(args, table::GUID, interface_of, make) }
 }

@@ -71,9 +71,12 @@ unsafe fn instantiate(function: &str, r: Request) -> fmi3Instance {
             PathBuf::from(path.to_string_lossy().into_owned())
         });
         let logger = Box::new(r.logger);
-        let host = Host::new(name, resource_dir, logger, r.logging_on).fmi3(r.step_options);
+        let mut host = Host::new(name, resource_dir, logger, r.logging_on).fmi3(r.step_options);
+        let starts = host
+            .read_start_values()
+            .map_err(|e| format!("{function}: {e}"))?;
         let note = match &host.resource_dir {
-            Some(dir) => format!("resources in {}", dir.display()),
+            Some(dir) => format!("resources in {}{starts}", dir.display()),
             None => "no resource path given".to_owned(),
         };
         let interface = r.interface.name();
@@ -83,7 +86,7 @@ unsafe fn instantiate(function: &str, r: Request) -> fmi3Instance {
             &format!("{function} ({interface}): {note}"),
         );
         Ok(Box::new(Instance3 {
-            core: Instance::for_interface(host, r.interface),
+            core: Instance::starting(host, r.interface).map_err(|e| format!("{function}: {e}"))?,
             intermediate_update: r.intermediate_update,
             environment: r.logger.environment,
         }))

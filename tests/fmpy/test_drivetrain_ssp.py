@@ -4,6 +4,7 @@ within the tolerance the coupling study derives from the communication step, and
 SSP's source, the companions' start values and the reference's parameters agree."""
 
 import importlib.util
+import io
 import math
 import tomllib
 import zipfile
@@ -75,6 +76,28 @@ def test_ssp_loads_with_its_parameter_sets(master, ssp, run_py, work_dir):
     assert data["pinion.w"][0] == pytest.approx(w, rel=0.01)
     assert data["load.w"][0] == pytest.approx(w / 3, rel=0.01)
     assert data["motor.w"][0] == pytest.approx(w, rel=0.01)
+
+
+def test_ecos_without_a_parameter_set_runs_the_same_system_as_libcosim(ssp, run_py, work_dir):
+    """ecos applies a parameter set only when init names it; the packaged SSP's FMUs start
+    from the system's values (resources/start_values.txt and the descriptions' start
+    attributes), so ecos without a name runs libcosim's system: 1000 rpm, not the gear's
+    built-in 5000 rpm, and the same values to the coupling tolerance."""
+    path, values = ssp
+    with zipfile.ZipFile(path) as z, zipfile.ZipFile(io.BytesIO(z.read("resources/DoubleHelicalGear.fmu"))) as gear:
+        starts = gear.read("resources/start_values.txt").decode()
+        xml = gear.read("modelDescription.xml").decode()
+    assert f"speed = {values['gear']['speed']!r}" in starts
+    assert f'start="{values["gear"]["speed"]!r}"' in xml
+    duration = 2e-3
+    plain = run_py.run_master("ecos-unnamed", path, STEP, duration, 1e-4, work_dir / "ecos-unnamed.csv")
+    cosim = run_py.run_master("libcosim", path, STEP, duration, 1e-4, work_dir / "libcosim-unnamed.csv")
+    w = 1000 * math.pi / 30
+    assert plain["pinion.w"][0] == pytest.approx(w, rel=0.01)
+    assert plain["load.w"][0] == pytest.approx(w / 3, rel=0.01)
+    np.testing.assert_allclose(plain["time"], cosim["time"], rtol=1e-9)
+    for column in ["pinion.w", "load.w", "motorTorque", "loadTorque", "mesh.left.F"]:
+        np.testing.assert_allclose(plain[column], cosim[column], rtol=1e-6, err_msg=column)
 
 
 @pytest.fixture(scope="module")

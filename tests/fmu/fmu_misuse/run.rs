@@ -182,11 +182,7 @@ fn unsupported_functions_answer_error() {
             ERROR
         );
         assert!(one_error(&raw).starts_with("fmi2GetDirectionalDerivative: not provided"));
-        assert_eq!(
-            b.fmi2GetRealOutputDerivatives(c, &vr, 1, &1, x.as_mut_ptr()),
-            ERROR
-        );
-        assert!(one_error(&raw).starts_with("fmi2GetRealOutputDerivatives: not provided"));
+        // fmi2GetRealOutputDerivatives is provided (fmu_output_derivatives).
         b.fmi2FreeInstance(c);
     }
 }
