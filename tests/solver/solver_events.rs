@@ -138,40 +138,45 @@ fn locates_every_wall_contact_once_at_its_exact_time() {
 #[test]
 fn ending_steps_at_the_kinks_is_cheaper_than_stepping_across_at_the_same_accuracy() {
     let t_end = 5.0 * (2.0 * PI + 4.0);
-    let rtol = 1e-8;
-    let (with, _) = run(&mut SYS.clone(), rtol, &[t_end]);
     let blind_sys = DeadZone {
         with_events: false,
         ..SYS
     };
-    let (blind, seen) = run(&mut blind_sys.clone(), rtol, &[t_end]);
-    assert!(seen.is_empty());
-    // After whole periods the oscillator is back at its start, x = 0, x' = v.
-    let exact_x = 0.0;
-    let (e_with, e_blind) = (
-        (with.y()[0] - exact_x).abs(),
-        (blind.y()[0] - exact_x).abs(),
-    );
-    eprintln!(
-        "with events: {:?} error {e_with:e}; blind: {:?} error {e_blind:e}",
-        with.stats(),
-        blind.stats()
-    );
+    // Summed over five tolerances: how often a blind step happens to straddle a kink
+    // moves with the last bits of the step-size sequence, a sum over decades does not.
+    let (mut with_cost, mut blind_cost) = ((0, 0), (0, 0));
+    for rtol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
+        let (with, _) = run(&mut SYS.clone(), rtol, &[t_end]);
+        let (blind, seen) = run(&mut blind_sys.clone(), rtol, &[t_end]);
+        assert!(seen.is_empty());
+        // After whole periods the oscillator is back at its start, x = 0, x' = v.
+        let exact_x = 0.0;
+        let (e_with, e_blind) = (
+            (with.y()[0] - exact_x).abs(),
+            (blind.y()[0] - exact_x).abs(),
+        );
+        eprintln!(
+            "rtol {rtol:e}: with events: {:?} error {e_with:e}; blind: {:?} error {e_blind:e}",
+            with.stats(),
+            blind.stats()
+        );
+        // The error after 10 contacts is the phase drift of the contact arcs, which both
+        // runs integrate alike.
+        assert!(
+            e_with < 2.0 * e_blind,
+            "rtol {rtol:e}: error {e_with:e} with events, {e_blind:e} without"
+        );
+        with_cost.0 += with.stats().rejected;
+        with_cost.1 += with.stats().rhs_evals;
+        blind_cost.0 += blind.stats().rejected;
+        blind_cost.1 += blind.stats().rhs_evals;
+    }
     // Stepping across a kink fails the error test again and again; ending the steps at
     // the kinks saves most of those attempts.
+    assert!(2 * with_cost.0 < blind_cost.0, "rejections {with_cost:?} {blind_cost:?}");
     assert!(
-        2 * with.stats().rejected < blind.stats().rejected,
-        "rejections"
-    );
-    assert!(
-        (with.stats().rhs_evals as f64) < 0.8 * blind.stats().rhs_evals as f64,
-        "rhs evaluations"
-    );
-    // The error after 10 contacts is the phase drift of the contact arcs, which both
-    // runs integrate alike.
-    assert!(
-        e_with < 2.0 * e_blind,
-        "error {e_with:e} with events, {e_blind:e} without"
+        (with_cost.1 as f64) < 0.8 * blind_cost.1 as f64,
+        "rhs evaluations {with_cost:?} {blind_cost:?}"
     );
 }
 
