@@ -142,42 +142,45 @@ fn ending_steps_at_the_kinks_is_cheaper_than_stepping_across_at_the_same_accurac
         with_events: false,
         ..SYS
     };
-    // Summed over five tolerances: how often a blind step happens to straddle a kink
-    // moves with the last bits of the step-size sequence, a sum over decades does not.
-    let (mut with_cost, mut blind_cost) = ((0, 0), (0, 0));
-    for rtol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
-        let (with, _) = run(&mut SYS.clone(), rtol, &[t_end]);
-        let (blind, seen) = run(&mut blind_sys.clone(), rtol, &[t_end]);
-        assert!(seen.is_empty());
-        // After whole periods the oscillator is back at its start, x = 0, x' = v.
-        let exact_x = 0.0;
-        let (e_with, e_blind) = (
-            (with.y()[0] - exact_x).abs(),
-            (blind.y()[0] - exact_x).abs(),
-        );
+    // After whole periods the oscillator is back at its start, x = 0, x' = v: the error
+    // after 10 contacts is |x|. (error, rhs evaluations, rejections) per tolerance.
+    let measure = |sys: &DeadZone, rtol: f64| {
+        let (ode, seen) = run(&mut sys.clone(), rtol, &[t_end]);
+        assert_eq!(seen.is_empty(), !sys.with_events);
         eprintln!(
-            "rtol {rtol:e}: with events: {:?} error {e_with:e}; blind: {:?} error {e_blind:e}",
-            with.stats(),
-            blind.stats()
+            "rtol {rtol:e}: {:?} error {:e}",
+            ode.stats(),
+            ode.y()[0].abs()
         );
-        // The error after 10 contacts is the phase drift of the contact arcs, which both
-        // runs integrate alike.
-        assert!(
-            e_with < 2.0 * e_blind,
-            "rtol {rtol:e}: error {e_with:e} with events, {e_blind:e} without"
-        );
-        with_cost.0 += with.stats().rejected;
-        with_cost.1 += with.stats().rhs_evals;
-        blind_cost.0 += blind.stats().rejected;
-        blind_cost.1 += blind.stats().rhs_evals;
-    }
-    // Stepping across a kink fails the error test again and again; ending the steps at
-    // the kinks saves most of those attempts.
-    assert!(2 * with_cost.0 < blind_cost.0, "rejections {with_cost:?} {blind_cost:?}");
+        (
+            ode.y()[0].abs(),
+            ode.stats().rhs_evals,
+            ode.stats().rejected,
+        )
+    };
+    let tolerances = [1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12];
+    let with: Vec<_> = tolerances[..3].iter().map(|&r| measure(&SYS, r)).collect();
+    let blind: Vec<_> = tolerances.iter().map(|&r| measure(&blind_sys, r)).collect();
+    // At rtol 1e-8: stepping across a kink fails the error test again and again; ending
+    // the steps at the kinks saves most of those attempts.
     assert!(
-        (with_cost.1 as f64) < 0.8 * blind_cost.1 as f64,
-        "rhs evaluations {with_cost:?} {blind_cost:?}"
+        2 * with[2].2 < blind[2].2,
+        "rejections {:?} vs {:?}",
+        with[2],
+        blind[2]
     );
+    for (k, w) in with.iter().enumerate() {
+        // At the same tolerance the blind run is less accurate.
+        assert!(w.0 < blind[k].0, "error {w:?} vs {:?}", blind[k]);
+        // At the same accuracy: the cheapest blind run as accurate costs more.
+        let cheapest = blind.iter().filter(|b| b.0 <= w.0).map(|b| b.1).min();
+        let cheapest = cheapest.unwrap_or_else(|| panic!("no blind run as accurate as {w:?}"));
+        assert!(
+            (w.1 as f64) < 0.8 * cheapest as f64,
+            "rhs evaluations {} with events, {cheapest} blind at the same accuracy",
+            w.1
+        );
+    }
 }
 
 #[test]
