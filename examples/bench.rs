@@ -7,6 +7,10 @@
 //! whose instruction counts are repeatable on a shared machine where CPU times are not.
 //! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
 //! build still computes the same trajectory.
+//! `paper_5000rpm_iso6336` is the paper's case with `meshStiffness = iso6336` (8
+//! harmonics); when both run, a last line `iso6336_vs_given` gives the two CPU times per
+//! simulated second of the same run, their ratio and the step counts (docs/decisions.md,
+//! "ISO 6336 stiffness").
 //!
 //! Case `fmi2_get_real`: the cost of reading values through the FMI 2.0 exports (called
 //! directly, as the packaged library would be): `fmi2GetReal` of every Real value
@@ -16,7 +20,7 @@
 //! outputs (`outputs_eval_us`, `Simulation::outputs`), the unit of the others.
 
 use double_helical_gear::fmi2;
-use double_helical_gear::model::{ContactLaw, Params, Torques};
+use double_helical_gear::model::{ContactLaw, MeshStiffness, Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use std::f64::consts::PI;
 
@@ -113,10 +117,13 @@ fn main() {
     if only.is_empty() || only == "fmi2_get_real" {
         get_real_bench();
     }
+    // CPU per simulated second of the paper's case under `given` and `iso6336`.
+    let mut paper = [None; 2];
     for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
             contact_law: case.law,
+            mesh_stiffness: case.stiffness,
             ..Params::default()
         };
         let torques = Torques {
@@ -158,6 +165,19 @@ fn main() {
             s.rhs_evals as f64 / periods,
             rtol,
             sim.outputs().mesh[0].deflection
+        );
+        match case.name {
+            "paper_5000rpm" => paper[0] = Some((cpu / sim_seconds, s.steps)),
+            "paper_5000rpm_iso6336" => paper[1] = Some((cpu / sim_seconds, s.steps)),
+            _ => {}
+        }
+    }
+    if let [Some((given, given_steps)), Some((iso, iso_steps))] = paper {
+        println!(
+            "{{\"case\":\"iso6336_vs_given\",\"cpu_per_sim_second_given\":{given:.4},\
+             \"cpu_per_sim_second_iso6336\":{iso:.4},\"cpu_ratio\":{:.4},\
+             \"steps_given\":{given_steps},\"steps_iso6336\":{iso_steps}}}",
+            iso / given
         );
     }
 }

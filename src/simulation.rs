@@ -54,7 +54,7 @@ impl Simulation {
             });
         }
         let params_hash = fingerprint(&params);
-        let model = GearModel::new(params).map_err(SimError::Param)?;
+        let model = GearModel::loaded(params, Some(torques.motor)).map_err(SimError::Param)?;
         let y0 = model.initial_state(torques).map_err(SimError::Initial)?;
         let settings = Settings {
             rtol: options.rtol,

@@ -181,8 +181,24 @@ impl Fmu {
     /// fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode with
     /// every parameter and input at its start value (the paper's case, docs/model.md section 8).
     pub fn initialize(&mut self, start_time: f64) -> Result<(), ImportError> {
+        self.initialize_with(start_time, &[])
+    }
+
+    /// `initialize` with Integer or Enumeration parameters set by number first (an
+    /// Enumeration as FMI 2.0 sets it, e.g. `meshStiffness` = 2 for `iso6336`).
+    pub fn initialize_with(
+        &mut self,
+        start_time: f64,
+        integers: &[(&str, i32)],
+    ) -> Result<(), ImportError> {
         FmiInstance::enter_initialization_mode(&mut self.instance, None, start_time, None)
             .map_err(fail("fmi2EnterInitializationMode"))?;
+        for &(name, value) in integers {
+            let vr = self.value_reference(name)?;
+            self.instance
+                .set_integer(&[vr], &[value])
+                .map_err(fail(format!("fmi2SetInteger({name})")))?;
+        }
         FmiInstance::exit_initialization_mode(&mut self.instance)
             .map_err(fail("fmi2ExitInitializationMode"))?;
         self.time = start_time;
@@ -290,13 +306,23 @@ pub fn run_paper_case(
     plan: RunPlan,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Recording, ImportError> {
+    run_paper_case_with(path, plan, &[], progress)
+}
+
+/// `run_paper_case` with Integer or Enumeration parameters set at initialization.
+pub fn run_paper_case_with(
+    path: &Path,
+    plan: RunPlan,
+    integers: &[(&str, i32)],
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Recording, ImportError> {
     if plan.samples_per_period == 0 || plan.window_periods == 0 {
         return Err(ImportError(
             "the run needs at least one mesh period of one sample".into(),
         ));
     }
     let mut fmu = Fmu::open(path)?;
-    fmu.initialize(0.0)?;
+    fmu.initialize_with(0.0, integers)?;
     let case = fmu.case()?;
     let period = case.mesh_period();
     if !(period.is_finite() && period > 0.0) {

@@ -5,9 +5,13 @@
 //!
 //! Writes to `results/paper/`: `paper_outputs.csv` (every output over the steady window),
 //! `figure3_pinion_y.png`, `figure4_gear_y.png`, `figure5_gear_z.png`,
-//! `mesh_forces.png`, `summary.json`; prints the summary table. See docs/paper.md.
+//! `mesh_forces.png`, `summary.json`; prints the summary table. The case runs a second
+//! time with `meshStiffness = iso6336` (the stiffness from the paper's geometry,
+//! docs/model.md section 11): both side by side in the printout and under
+//! `stiffness_comparison` in summary.json. See docs/paper.md.
 
 mod analysis;
+mod comparison;
 mod figures;
 mod forces;
 mod importer;
@@ -74,7 +78,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     // indicatif draws nothing when stderr is not a terminal (a CI log): then print a
     // line every tenth of the run instead.
     let lines = !std::io::stderr().is_terminal();
-    let rec = importer::run_paper_case(&args.fmu, plan, &mut |done, total| {
+    let mut progress = |run: &str, done: usize, total: usize| {
         let phase = if done <= plan.settle_periods {
             "settling"
         } else {
@@ -82,12 +86,19 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         };
         if lines {
             if done % (total / 10).max(1) == 0 || done == total {
-                eprintln!("{phase}: {done}/{total} mesh periods");
+                eprintln!("{run}: {phase}: {done}/{total} mesh periods");
             }
         } else {
             bar.set_message(phase);
             bar.set_position(done as u64);
         }
+    };
+    let rec = importer::run_paper_case(&args.fmu, plan, &mut |done, total| {
+        progress("given", done, total)
+    })?;
+    let iso6336 = [("meshStiffness", 2)];
+    let rec_iso = importer::run_paper_case_with(&args.fmu, plan, &iso6336, &mut |done, total| {
+        progress("iso6336", done, total)
     })?;
     bar.finish_with_message("simulated");
     let simulated = started.elapsed();
@@ -95,9 +106,23 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let csv = args.out.join("paper_outputs.csv");
     write_csv(&rec, &csv)?;
     let summary = summary::summarize(&rec)?;
+    let comparison = comparison::Comparison {
+        given: comparison::run_of(
+            "given",
+            comparison::stiffness_of(&args.fmu, &[])?,
+            &summary,
+        ),
+        iso6336: comparison::run_of(
+            "iso6336",
+            comparison::stiffness_of(&args.fmu, &iso6336)?,
+            &summary::summarize(&rec_iso)?,
+        ),
+    };
+    let mut json = serde_json::to_value(&summary)?;
+    json["stiffness_comparison"] = serde_json::to_value(&comparison)?;
     std::fs::write(
         args.out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)? + "\n",
+        serde_json::to_string_pretty(&json)? + "\n",
     )?;
 
     figures::register_fonts()?;
@@ -117,6 +142,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     forces::force_figure(&rec, 4, &args.out.join("mesh_forces.png"))?;
 
     print!("{}", summary::table(&summary));
+    print!("{}", comparison::table(&comparison));
     println!(
         "wrote {} ({} samples x {} outputs), 4 figures and summary.json to {}; simulation {:.1} s, total {:.1} s",
         csv.display(),

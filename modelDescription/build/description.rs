@@ -75,10 +75,11 @@ fn unit_definitions(w: &mut Writer, spec: &Spec) {
     w.open("UnitDefinitions", &[]);
     for u in &spec.unit {
         w.open("Unit", &[attr("name", &u.name)]);
-        let exponents: Vec<Attribute> = BASE_UNITS
+        let mut exponents: Vec<Attribute> = BASE_UNITS
             .iter()
             .map(|&base| optional(base, u.base.get(base)))
             .collect();
+        exponents.push(optional("factor", u.factor));
         w.empty("BaseUnit", &exponents);
         for d in &u.display {
             w.empty(

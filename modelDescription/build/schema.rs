@@ -52,6 +52,7 @@ macro_rules! description {
                     mol: e("mol"),
                     cd: e("cd"),
                     rad: e("rad"),
+                    factor: u.factor,
                     ..Default::default()
                 }),
                 display_unit: u

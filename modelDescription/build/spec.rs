@@ -45,6 +45,9 @@ pub struct Unit {
     pub name: String,
     /// Exponents of the SI base units (kg, m, s, A, K, mol, cd, rad).
     pub base: BTreeMap<String, i32>,
+    /// The BaseUnit's factor: a value in this unit times it is in the SI base units
+    /// (N/(mm.um) is 1e9 N/m^2); none for 1.
+    pub factor: Option<f64>,
     #[serde(default)]
     pub display: Vec<DisplayUnit>,
 }

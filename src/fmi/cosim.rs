@@ -87,6 +87,14 @@ impl Run {
         }
     }
 
+    /// The warnings of the parameters the simulation was built with (none before).
+    pub fn initialization_warnings(&self) -> Vec<String> {
+        self.simulation
+            .as_ref()
+            .map(|s| s.params().warnings())
+            .unwrap_or_default()
+    }
+
     pub fn terminate(&mut self) {
         self.state = ModelState::Terminated;
     }

@@ -3,6 +3,7 @@
 
 use super::instance::Instance;
 use super::machine::{interface_of, Allowed, Interface, ModelState, Status};
+use super::table::Category;
 use std::cell::{Cell, RefCell};
 use std::ffi::c_void;
 use std::panic::{self, AssertUnwindSafe};
@@ -221,6 +222,31 @@ pub fn answer(instance: &Instance, function: &str, result: Result<(), String>) -
     match result {
         Ok(()) => Status::Ok,
         Err(message) => refuse(instance, function, &message),
+    }
+}
+
+/// `answer` for the end of initialization: a model built with warnings (the ISO
+/// regression's validity limits, docs/model.md section 11) answers `Warning`, each logged
+/// under logStatusWarning.
+pub fn answer_initialization(
+    instance: &Instance,
+    function: &str,
+    result: Result<(), String>,
+) -> Status {
+    if result.is_err() {
+        return answer(instance, function, result);
+    }
+    let warnings = instance.run.initialization_warnings();
+    for w in &warnings {
+        let message = format!("{function}: {w}");
+        instance
+            .host
+            .log(Status::Warning, Category::StatusWarning, &message);
+    }
+    if warnings.is_empty() {
+        Status::Ok
+    } else {
+        Status::Warning
     }
 }
 

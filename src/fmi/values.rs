@@ -213,6 +213,14 @@ pub fn calculated(g: &Geometry, static_force: f64, var: RealCalculated) -> f64 {
         RealCalculated::NaturalFrequency => g.w_n,
         RealCalculated::MeshFrequency => g.w_h,
         RealCalculated::StaticForce => static_force,
+        RealCalculated::ContactRatio => g.eps_alpha,
+        RealCalculated::OverlapRatio => g.eps_beta,
+        RealCalculated::TheoreticalSingleStiffness => g.c_th,
+        RealCalculated::SingleStiffness => g.c_prime,
+        RealCalculated::MeshStiffnessIso => g.c_gamma_alpha,
+        RealCalculated::MeanStiffness => g.k_mean,
+        RealCalculated::WorkingCentreDistance => g.a_w,
+        RealCalculated::ResonanceSpeed => g.n_e1,
     }
 }
 

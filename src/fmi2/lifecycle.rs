@@ -194,7 +194,10 @@ fmi::instance_calls! { fmi2Component => fmi2Status;
     });
     /// Builds the simulation; a parameter that breaks a rule is reported with its name and
     /// the rule, and the instance goes to `error`.
-    fmi2ExitInitializationMode(INIT) => with_result(|instance| instance.run.exit_initialization());
+    fmi2ExitInitializationMode(INIT) => with_instance(|instance| {
+        let result = instance.run.exit_initialization();
+        fmi::answer_initialization(instance, "fmi2ExitInitializationMode", result)
+    });
     fmi2Terminate(TERMINATE) => with_instance(|instance| {
         instance.run.terminate();
         Status::Ok

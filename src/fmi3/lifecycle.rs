@@ -226,9 +226,10 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 fmi::instance_calls! { fmi3Instance => fmi3Status;
     /// Builds the simulation; Co-Simulation with event mode used starts in eventMode, else
     /// in stepMode; Model Exchange in eventMode.
-    fmi3ExitInitializationMode(INIT) => with_result(|instance| {
+    fmi3ExitInitializationMode(INIT) => with_instance(|instance| {
         let event_mode = instance.host.step_options.event_mode_used;
-        instance.run.exit_initialization_into(event_mode)
+        let result = instance.run.exit_initialization_into(event_mode);
+        fmi::answer_initialization(instance, "fmi3ExitInitializationMode", result)
     });
     fmi3EnterEventMode(ENTER_EVENT) => with_result(|instance| {
         let event_mode_used = instance.host.step_options.event_mode_used;

@@ -61,6 +61,8 @@ impl GearModel {
             geo.j_gear_half,
         );
         let n = geo.ratio();
+        // K_mn under `given`, the ISO mean under `iso6336` (docs/model.md section 11).
+        let k_mean = geo.k_mean;
 
         // Loaded flank: the sign of the mesh force that gives both wheels the same rolling
         // acceleration, F_yi = m_e (T_pi r_b / J_pi + T_gi R_b / J_gi).
@@ -86,9 +88,9 @@ impl GearModel {
             gvec[gi + 2] = -cb * rbg;
             for r in 0..N_DOF {
                 for c in 0..N_DOF {
-                    k[(r, c)] += p.k_mn * gvec[r] * gvec[c];
+                    k[(r, c)] += k_mean * gvec[r] * gvec[c];
                 }
-                b[r] += p.k_mn * (e_m[i] + flank * p.b_n) * gvec[r];
+                b[r] += k_mean * (e_m[i] + flank * p.b_n) * gvec[r];
             }
             // Supports, per half.
             k[(pi, pi)] += p.k_py;

@@ -4,8 +4,8 @@
 use super::lanes::LaneCoeffs;
 use super::mesh::HAND;
 use super::{
-    ContactLaw, Geometry, MeshPhase, ParamError, Params, Torques, GEAR, N_DOF, N_STATES, PINION,
-    ROTATION, TRANSLATION_Y, TRANSLATION_Z,
+    ContactLaw, Geometry, MeshPhase, MeshStiffness, ParamError, Params, Torques, GEAR, N_DOF,
+    N_STATES, PINION, ROTATION, TRANSLATION_Y, TRANSLATION_Z,
 };
 
 /// A torque input ramp: `at(t) = start + rate (t - t0)` (rates zero when the importer
@@ -74,6 +74,8 @@ coefficients! {
 coefficients! {
     /// Every coefficient of the right-hand side, per unit mass or inertia.
     Coeffs {
+        /// k_mn is the mean stiffness K_mean (K_mn under `given`); k_ma its amplitude
+        /// (under `iso6336` the bound of the contact-line series' variation).
         rb, rb_g, cos_b, b_n, k_mn, k_ma: f64;
         /// 4 zeta_m^2 m_e: c_i = sqrt(cm k_i).
         cm: f64;
@@ -83,8 +85,11 @@ coefficients! {
         time_phase: bool;
         /// Some e_a,i != 0: the transmission error needs sin and cos of the phase.
         te: bool;
-        /// K_ma != 0: the stiffness (and with it the damping) varies.
+        /// K_ma != 0 or `iso6336`: the stiffness (and with it the damping) varies.
         varying_k: bool;
+        /// `meshStiffness = iso6336`: k_i from the contact-line series (docs/model.md
+        /// section 11).
+        iso: bool;
         contact_law: ContactLaw;
         torsional_only: bool;
         helix: [HelixCoeffs; 2];
@@ -117,10 +122,20 @@ pub struct GearModel {
 }
 
 impl GearModel {
-    /// Validates `params`, derives the geometry (docs/model.md section 2) and every coefficient.
+    /// Validates `params`, derives the geometry (docs/model.md section 2) and every
+    /// coefficient; the ISO stiffness at full load (`loaded` for a motor torque).
     pub fn new(params: Params) -> Result<GearModel, ParamError> {
+        GearModel::loaded(params, None)
+    }
+
+    /// `new` with the ISO stiffness's light-load factor at the motor torque `motor` (N m)
+    /// of the initialization (docs/model.md section 11); `None`: full load. Under `given`
+    /// the torque changes nothing.
+    pub fn loaded(params: Params, motor: Option<f64>) -> Result<GearModel, ParamError> {
         params.validate()?;
-        let geo = Geometry::new(&params);
+        let geo = Geometry::loaded(&params, motor);
+        let iso = params.mesh_stiffness == MeshStiffness::Iso6336;
+        let lines = geo.contact_lines(&params);
         let p = &params;
         let (sb, cb) = p.beta.sin_cos();
         let mp = geo.m_pinion_half;
@@ -159,15 +174,16 @@ impl GearModel {
             rb_g: geo.rb_gear,
             cos_b: cb,
             b_n: p.b_n,
-            k_mn: p.k_mn,
-            k_ma: p.k_ma,
+            k_mn: geo.k_mean,
+            k_ma: if iso { geo.k_mean * lines.bound() } else { p.k_ma },
             cm: 4.0 * p.zeta_m * p.zeta_m * geo.m_e,
-            c0: 2.0 * p.zeta_m * (p.k_mn * geo.m_e).sqrt(),
+            c0: 2.0 * p.zeta_m * (geo.k_mean * geo.m_e).sqrt(),
             z_p: p.z_p as f64,
             w_h: geo.w_h,
             time_phase: p.mesh_phase == MeshPhase::Time,
             te: p.e_a_l != 0.0 || p.e_a_r != 0.0,
-            varying_k: p.k_ma != 0.0,
+            varying_k: iso || p.k_ma != 0.0,
+            iso,
             contact_law: p.contact_law,
             torsional_only: p.torsional_only,
             helix: [
@@ -200,7 +216,7 @@ impl GearModel {
         Ok(GearModel {
             params,
             geometry: geo,
-            lanes: LaneCoeffs::new(&coeffs),
+            lanes: LaneCoeffs::new(&coeffs, &lines, geo.k_mean),
             coeffs,
             length,
         })
@@ -263,7 +279,7 @@ impl GearModel {
         let geo = &self.geometry;
         let pinion_torque = torques.motor.abs().max(torques.load.abs() * geo.ratio());
         let static_deflection =
-            0.5 * pinion_torque / (geo.rb_pinion * self.coeffs.cos_b) / self.params.k_mn;
+            0.5 * pinion_torque / (geo.rb_pinion * self.coeffs.cos_b) / self.coeffs.k_mn;
         let length = self
             .length
             .min(ERROR_LENGTH_PER_STATIC_DEFLECTION * static_deflection)

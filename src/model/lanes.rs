@@ -3,6 +3,7 @@
 //! where a scalar coefficient took one more instruction per use to broadcast, and a
 //! coefficient of each helix two to gather (docs/decisions.md, "Performance").
 
+use super::contact_lines::{ContactLines, MAX_HARMONICS};
 use super::gear::Coeffs;
 use crate::pair::Pair;
 
@@ -20,6 +21,16 @@ pub(super) struct LaneCoeffs {
     pub(super) z_p: Pair,
     pub(super) phi_k: Pair,
     pub(super) e_m: Pair,
+    /// sin, cos of phi_k,i and of phi_e,i, and e_a,i (the `iso6336` excitation).
+    pub(super) sin_k: Pair,
+    pub(super) cos_k: Pair,
+    pub(super) sin_e: Pair,
+    pub(super) cos_e: Pair,
+    pub(super) e_a: Pair,
+    /// `iso6336`: the contact-line series times K_mean, (a_k, b_k) of harmonic k + 1 in
+    /// both lanes; `harmonics` of them used (docs/model.md section 11).
+    pub(super) series: [(Pair, Pair); MAX_HARMONICS],
+    pub(super) harmonics: usize,
     // The accelerations.
     pub(super) g: Pair,
     pub(super) pinion: BodyLanes,
@@ -45,7 +56,8 @@ pub(super) struct BodyLanes {
 }
 
 impl LaneCoeffs {
-    pub(super) fn new(c: &Coeffs) -> Self {
+    /// `lines` and `k_mean`: the `iso6336` stiffness (used only under it).
+    pub(super) fn new(c: &Coeffs, lines: &ContactLines, k_mean: f64) -> Self {
         let k = Pair::splat;
         let h = &c.helix;
         let helices = |f: fn(&super::gear::HelixCoeffs) -> f64| Pair::new(f(&h[0]), f(&h[1]));
@@ -75,6 +87,15 @@ impl LaneCoeffs {
             z_p: k(c.z_p),
             phi_k: helices(|h| h.phi_k),
             e_m: helices(|h| h.e_m),
+            sin_k: helices(|h| h.sin_k),
+            cos_k: helices(|h| h.cos_k),
+            sin_e: helices(|h| h.sin_e),
+            cos_e: helices(|h| h.cos_e),
+            e_a: helices(|h| h.e_a),
+            series: lines
+                .harmonics
+                .map(|(a, b)| (k(k_mean * a), k(k_mean * b))),
+            harmonics: lines.n,
             g: k(c.g),
             pinion: body(
                 [c.a_py, c.a_pth],

@@ -141,6 +141,9 @@ impl GearModel {
     fn excitations(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         let h = &c.helix;
+        if c.iso {
+            return self.contact_line_excitations(t, y);
+        }
         if c.time_phase && (c.te || c.varying_k) {
             // One sin_cos for both helices.
             let sc = trig::sin_cos(c.w_h * t);
@@ -162,6 +165,62 @@ impl GearModel {
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
+    }
+
+    /// `iso6336` (docs/model.md section 11): k_i = K_mean L(phi_i + phi_k,i) / L_mean, from
+    /// one sin_cos of the phase (one for both helices in `meshPhase = time`), and the
+    /// transmission error from the same sin_cos by the addition theorems.
+    #[inline(always)]
+    fn contact_line_excitations(
+        &self,
+        t: f64,
+        y: &[f64; N_STATES],
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let c = &self.coeffs;
+        let l = &self.lanes;
+        let (s, co, dphi) = if c.time_phase {
+            let (s, co) = trig::sin_cos(c.w_h * t);
+            (Pair::splat(s), Pair::splat(co), Pair::splat(c.w_h))
+        } else {
+            let (phase, dphase) = self.phases(t, y);
+            if !c.te {
+                let (sk, ck) = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k);
+                let k = self.contact_line_stiffness(sk, ck);
+                return (k.to_array(), l.e_m.to_array(), [0.0; 2]);
+            }
+            let (s, co) = trig::sin_cos_pair(Pair::from_array(phase));
+            (s, co, Pair::from_array(dphase))
+        };
+        let sk = s * l.cos_k + co * l.sin_k;
+        let ck = co * l.cos_k - s * l.sin_k;
+        let k = self.contact_line_stiffness(sk, ck).to_array();
+        if c.te {
+            let se = s * l.cos_e + co * l.sin_e;
+            let ce = co * l.cos_e - s * l.sin_e;
+            (k, (l.e_m + l.e_a * se).to_array(), (l.e_a * ce * dphi).to_array())
+        } else {
+            (k, l.e_m.to_array(), [0.0; 2])
+        }
+    }
+
+    /// K_mean (1 + sum_k a_k cos(k psi) + b_k sin(k psi)) from sin and cos of psi, both
+    /// helices: cos and sin of k psi by the Chebyshev recurrence
+    /// x_(k+1) = 2 cos(psi) x_k - x_(k-1), no further trigonometry.
+    #[inline(always)]
+    pub(super) fn contact_line_stiffness(&self, s1: Pair, c1: Pair) -> Pair {
+        let l = &self.lanes;
+        let two_c = c1 + c1;
+        let (a, b) = l.series[0];
+        let mut k = l.k_mn + a * c1 + b * s1;
+        let (mut c_prev, mut s_prev) = (Pair::splat(1.0), Pair::splat(0.0));
+        let (mut c_k, mut s_k) = (c1, s1);
+        for &(a, b) in &l.series[1..l.harmonics] {
+            let c_next = two_c * c_k - c_prev;
+            let s_next = two_c * s_k - s_prev;
+            k = k + a * c_next + b * s_next;
+            (c_prev, s_prev, c_k, s_k) = (c_k, s_k, c_next, s_next);
+        }
+        k
     }
 
     /// The deflections delta_i and their rates alone (what the thresholds' switching

@@ -18,10 +18,12 @@ pub mod trig;
 
 pub use energy::Energy;
 pub use gear::{GearModel, TorqueRamp};
-pub use geometry::Geometry;
+pub use geometry::{contact_lines, involute, iso6336, Geometry};
 pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
-pub use params::{ContactLaw, InitialState, MeshPhase, ParamError, Params, MIN_TEETH};
+pub use params::{
+    ContactLaw, InitialState, MeshPhase, MeshStiffness, ParamError, Params, MIN_TEETH,
+};
 pub use rhs::{GearSystem, ModeChange};
 
 /// Index of the first coordinate (y) of each half in the state, docs/model.md section 1

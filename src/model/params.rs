@@ -14,6 +14,17 @@ pub enum MeshPhase {
     Time,
 }
 
+/// Source of the mesh stiffness k_i (docs/model.md sections 3 and 11).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshStiffness {
+    /// K_mn + K_ma sin(phi_i + phi_k,i), the paper's (default).
+    Given,
+    /// From the gear's geometry: ISO 6336-1 method B for the mean, the contact lines for
+    /// the variation.
+    Iso6336,
+}
+
 /// The normal mesh force law by contact mode (docs/model.md section 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
@@ -77,6 +88,24 @@ pub struct Params {
     pub phi_e_l: f64,
     pub phi_e_r: f64,
     pub mesh_phase: MeshPhase,
+    pub mesh_stiffness: MeshStiffness,
+    /// Profile shift coefficients x_p, x_g (docs/model.md section 11).
+    pub x_p: f64,
+    pub x_g: f64,
+    /// Basic rack addendum and dedendum coefficients h_aP, h_fP.
+    pub h_ap: f64,
+    pub h_fp: f64,
+    /// Young's moduli E_p, E_g (Pa).
+    pub e_p: f64,
+    pub e_g: f64,
+    /// Web width b_s and rim thickness s_R of the blank (m; 0: a solid blank).
+    pub b_s: f64,
+    pub s_r: f64,
+    /// Polar inertias of the whole wheels J_p, J_g (kg m^2; 0: the solid disc).
+    pub j_p: f64,
+    pub j_g: f64,
+    /// Harmonics of the contact-line series (1..32).
+    pub mesh_harmonics: u32,
     pub contact_law: ContactLaw,
     pub torsional_only: bool,
     pub initial_state: InitialState,
@@ -145,6 +174,18 @@ impl Default for Params {
             phi_e_l: 0.0,
             phi_e_r: 0.0,
             mesh_phase: MeshPhase::Angle,
+            mesh_stiffness: MeshStiffness::Given,
+            x_p: 0.0,
+            x_g: 0.0,
+            h_ap: 1.0,
+            h_fp: 1.25,
+            e_p: 206e9,
+            e_g: 206e9,
+            b_s: 0.0,
+            s_r: 0.0,
+            j_p: 0.0,
+            j_g: 0.0,
+            mesh_harmonics: 8,
             contact_law: ContactLaw::Paper,
             torsional_only: false,
             initial_state: InitialState::Equilibrium,
@@ -161,7 +202,7 @@ fn err(parameter: &'static str, message: impl Into<String>) -> ParamError {
 
 impl Params {
     /// Every real parameter with its FMI name, in docs/fmi.md order.
-    pub fn reals(&self) -> [(&'static str, f64); 34] {
+    pub fn reals(&self) -> [(&'static str, f64); 44] {
         [
             ("m_n", self.m_n),
             ("alpha_n", self.alpha_n),
@@ -197,6 +238,16 @@ impl Params {
             ("e_a_r", self.e_a_r),
             ("phi_e_l", self.phi_e_l),
             ("phi_e_r", self.phi_e_r),
+            ("x_p", self.x_p),
+            ("x_g", self.x_g),
+            ("h_aP", self.h_ap),
+            ("h_fP", self.h_fp),
+            ("E_p", self.e_p),
+            ("E_g", self.e_g),
+            ("b_s", self.b_s),
+            ("s_R", self.s_r),
+            ("J_p", self.j_p),
+            ("J_g", self.j_g),
         ]
     }
 
@@ -316,7 +367,70 @@ impl Params {
                 ));
             }
         }
+        self.validate_gear_data()?;
         self.validate_derived()
+    }
+
+    /// The gear data of docs/model.md section 11: h_aP, h_fP, E_p, E_g > 0; b_s, s_R,
+    /// J_p, J_g >= 0; 1 <= meshHarmonics <= 32. Under `iso6336` the geometry must mesh
+    /// (`Involute::check`).
+    fn validate_gear_data(&self) -> Result<(), ParamError> {
+        for (name, value, what) in [
+            ("h_aP", self.h_ap, "addendum coefficient"),
+            ("h_fP", self.h_fp, "dedendum coefficient"),
+            ("E_p", self.e_p, "Young's modulus"),
+            ("E_g", self.e_g, "Young's modulus"),
+        ] {
+            if value <= 0.0 {
+                return Err(err(name, format!("{what} must be > 0 (got {value})")));
+            }
+        }
+        for (name, value) in [
+            ("b_s", self.b_s),
+            ("s_R", self.s_r),
+            ("J_p", self.j_p),
+            ("J_g", self.j_g),
+        ] {
+            if value < 0.0 {
+                return Err(err(name, format!("must be >= 0, 0 for the default (got {value})")));
+            }
+        }
+        let max = super::geometry::contact_lines::MAX_HARMONICS as u32;
+        if !(1..=max).contains(&self.mesh_harmonics) {
+            return Err(err(
+                "meshHarmonics",
+                format!("must be within 1..{max} (got {})", self.mesh_harmonics),
+            ));
+        }
+        if self.mesh_stiffness == MeshStiffness::Iso6336 {
+            let involute = super::geometry::involute::Involute::new(self);
+            involute.check(self)?;
+            let g = super::Geometry::new(self);
+            let lines = g.contact_lines(self);
+            let minimum = lines.minimum();
+            if !(minimum > 0.0) {
+                return Err(err(
+                    "meshHarmonics",
+                    format!(
+                        "the contact-line series with {} harmonics reaches {minimum:.4} of its \
+                         mean: the stiffness would not stay positive",
+                        self.mesh_harmonics
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The warnings of the ISO regression's validity limits under `iso6336` (beta above
+    /// 30 deg, x_p + x_g outside -0.5..2): computed all the same.
+    pub fn warnings(&self) -> Vec<String> {
+        match self.mesh_stiffness {
+            MeshStiffness::Given => Vec::new(),
+            MeshStiffness::Iso6336 => {
+                super::geometry::involute::Involute::new(self).warnings(self)
+            }
+        }
     }
 
     /// Finite inputs can still overflow what is derived from them (a module of 1e300 m
@@ -330,6 +444,7 @@ impl Params {
             ("m_p", "pinion half inertia J_pi", g.j_pinion_half),
             ("m_g", "gear half inertia J_gi", g.j_gear_half),
             ("m_p", "equivalent mass m_e", g.m_e),
+            ("K_mn", "mean mesh stiffness K_mean", g.k_mean),
             ("K_mn", "natural frequency w_n", g.w_n),
             ("speed", "mesh frequency w_h", g.w_h),
         ] {

@@ -17,7 +17,8 @@ impl Simulation {
     /// step size, controller memory and counters, so a sweep's statistics add up.
     pub fn continue_at(&self, params: crate::model::Params) -> Result<Simulation, SimError> {
         let params_hash = fingerprint(&params);
-        let model = GearModel::new(params).map_err(SimError::Param)?;
+        let model =
+            GearModel::loaded(params, Some(self.torques().motor)).map_err(SimError::Param)?;
         let old_geometry = self.model.geometry();
         let old_speed = self.model.params().speed;
         let new_speed = model.params().speed;

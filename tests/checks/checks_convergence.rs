@@ -9,8 +9,12 @@ use double_helical_gear::model::{Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn rms(rtol: f64) -> f64 {
+    rms_of(Params::default(), rtol)
+}
+
+fn rms_of(p: Params, rtol: f64) -> f64 {
     let mut sim = Simulation::new(
-        Params::default(),
+        p,
         SolverOptions {
             rtol,
             ..Default::default()
@@ -59,4 +63,17 @@ fn halving_the_tolerance() {
         / (double_helical_gear::model::Geometry::new(&Params::default()).rb_pinion
             * 10f64.to_radians().cos());
     assert!(a / f_st > 1.0 && a / f_st < 1.5, "RMS K_v {}", a / f_st);
+}
+
+#[test]
+fn halving_the_tolerance_in_iso6336() {
+    let p = crate::iso6336(Params::default());
+    let a = rms_of(p.clone(), 1e-6);
+    let b = rms_of(p.clone(), 5e-7);
+    let r = rms_of(p, 1e-10);
+    let change = (a - b).abs() / b;
+    eprintln!("iso6336: RMS mesh force {a} (1e-6), {b} (5e-7), {r} (1e-10)");
+    assert!(change < 1e-6, "halving rtol changed the RMS force by {change:e}");
+    assert!((a - r).abs() / r < 1e-5, "rtol 1e-6 vs reference");
+    assert!((b - r).abs() / r < 5e-6, "rtol 5e-7 vs reference");
 }

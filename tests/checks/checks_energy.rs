@@ -10,7 +10,7 @@
 //! times from rtol = 1e-8 to 1e-10 (a model error would not shrink with the tolerance).
 //! The vibration energy E_vib is the energy above the static equilibrium.
 
-use double_helical_gear::model::{GearModel, InitialState, Params, Torques};
+use double_helical_gear::model::{GearModel, InitialState, MeshStiffness, Params, Torques};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn conservative(p: Params) -> Params {
@@ -32,6 +32,12 @@ const PERIODS: usize = 1000;
 /// Max |E - E0| over 1000 mesh periods (sampled every period) over E_vib, and the number
 /// of contact changes.
 fn drift(p: Params, rtol: f64) -> (f64, usize) {
+    if p.mesh_stiffness == MeshStiffness::Iso6336 {
+        let m = GearModel::new(p.clone()).unwrap();
+        let k = [0.0, 1e-4, 3e-4].map(|t| m.mesh(0, t, &[0.0; 24]).k);
+        let k_mean = m.geometry().k_mean;
+        assert!(k.iter().all(|k| (k - k_mean).abs() < 1e-12 * k_mean), "{k:?}");
+    }
     let t = Torques::default();
     let eq = GearModel::new(Params {
         initial_state: InitialState::Equilibrium,
@@ -111,6 +117,17 @@ fn torsional_with_couplings_conserves_energy() {
             ..Params::default()
         }),
         "torsional",
+    );
+}
+
+#[test]
+fn iso6336_with_constant_stiffness_conserves_energy() {
+    check(
+        crate::iso6336_constant(conservative(Params {
+            initial_state: InitialState::Rest,
+            ..Params::default()
+        })),
+        "iso6336",
     );
 }
 

@@ -118,3 +118,19 @@ fn balanced_torques_keep_the_speed() {
     );
     assert!((o.gear_speed - w0 / 3.0).abs() < 1e-2 * w0);
 }
+
+#[test]
+fn iso6336_rolls_the_same() {
+    check(
+        crate::iso6336(Params {
+            j_p: 0.004,
+            j_g: 0.3,
+            ..Params::default()
+        }),
+        Torques {
+            motor: 400.0,
+            load: 900.0,
+        },
+        "iso6336 with given inertias",
+    );
+}

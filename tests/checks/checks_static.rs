@@ -6,12 +6,18 @@
 //! the coupling), whether the run starts at the equilibrium or at rest (impacts, then the
 //! decay of the transient).
 
-use double_helical_gear::model::{InitialState, Params, Torques, GEAR, PINION};
+use double_helical_gear::model::{InitialState, MeshStiffness, Params, Torques, GEAR, PINION};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 fn mean_state(p: Params, t_settle: f64, what: &str) {
     let torques = Torques::default();
     let mut sim = Simulation::new(p.clone(), SolverOptions::default(), torques, 0.0).unwrap();
+    let geo = *sim.geometry();
+    if p.mesh_stiffness == MeshStiffness::Iso6336 {
+        // The stiffness is constant (an integer overlap ratio).
+        let k = [0.0, 1e-4, 3e-4].map(|t| sim.model().mesh(0, t, &sim.state()).k);
+        assert!(k.iter().all(|k| (k - geo.k_mean).abs() < 1e-12 * geo.k_mean), "{k:?}");
+    }
     sim.advance_to(t_settle).unwrap();
     // Mean over 10 mesh periods, sampled 20 times per period.
     let n = 200;
@@ -38,11 +44,11 @@ fn mean_state(p: Params, t_settle: f64, what: &str) {
         }
     }
     let o = sim.outputs();
-    let geo = *sim.geometry();
     let (sb, cb) = p.beta.sin_cos();
     for i in 0..2 {
         let f_st = o.mesh[i].static_force;
-        let expect = p.b_n + f_st / p.k_mn;
+        // K_mn under `given`, the ISO mean under `iso6336`.
+        let expect = p.b_n + f_st / geo.k_mean;
         let rel = (delta[i] - expect).abs() / expect;
         assert!(
             rel < 1e-6,
@@ -142,4 +148,9 @@ fn static_with_supports_and_couplings() {
         0.004,
         "couplings",
     );
+}
+
+#[test]
+fn static_in_iso6336() {
+    mean_state(crate::iso6336_constant(Params::default()), 0.004, "iso6336");
 }

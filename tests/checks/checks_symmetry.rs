@@ -106,3 +106,17 @@ fn stagger_breaks_the_symmetry() {
     assert!((o.mesh[0].force - o.mesh[1].force).abs() > 1.0);
     assert!((o.mesh[0].stiffness - o.mesh[1].stiffness).abs() > 1e6);
 }
+
+#[test]
+fn iso6336_is_symmetric() {
+    check(crate::iso6336(Params::default()), 0.04, "iso6336");
+    check(
+        crate::iso6336(Params {
+            mesh_phase: MeshPhase::Time,
+            initial_state: InitialState::Rest,
+            ..Params::default()
+        }),
+        0.02,
+        "iso6336 from rest, time phase",
+    );
+}

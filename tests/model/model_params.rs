@@ -71,7 +71,7 @@ fn accepted(change: impl FnOnce(&mut Params)) {
 #[test]
 fn non_finite_values_are_refused_everywhere() {
     let names = Params::default().reals().map(|(n, _)| n);
-    assert_eq!(names.len(), 34);
+    assert_eq!(names.len(), 44);
     for (k, name) in names.iter().enumerate() {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let mut p = Params::default();
@@ -91,7 +91,7 @@ fn serde_json_like(p: &Params) -> Vec<f64> {
 }
 
 fn set_reals(p: &mut Params, v: &[f64]) {
-    let fields: [&mut f64; 34] = [
+    let fields: [&mut f64; 44] = [
         &mut p.m_n,
         &mut p.alpha_n,
         &mut p.beta,
@@ -126,6 +126,16 @@ fn set_reals(p: &mut Params, v: &[f64]) {
         &mut p.e_a_r,
         &mut p.phi_e_l,
         &mut p.phi_e_r,
+        &mut p.x_p,
+        &mut p.x_g,
+        &mut p.h_ap,
+        &mut p.h_fp,
+        &mut p.e_p,
+        &mut p.e_g,
+        &mut p.b_s,
+        &mut p.s_r,
+        &mut p.j_p,
+        &mut p.j_g,
     ];
     for (f, x) in fields.into_iter().zip(v) {
         *f = *x;
