@@ -32,6 +32,7 @@ struct Case {
     law: ContactLaw,
     /// Fraction of the paper's torques.
     load: f64,
+    stiffness: MeshStiffness,
 }
 
 const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f64) -> Case {
@@ -41,11 +42,25 @@ const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f6
         call,
         law,
         load,
+        stiffness: MeshStiffness::Given,
     }
 }
 
-const CASES: [Case; 7] = [
+/// The paper's case with the stiffness from its geometry (8 harmonics, the default).
+const ISO6336: Case = Case {
+    stiffness: MeshStiffness::Iso6336,
+    ..case(
+        "paper_5000rpm_iso6336",
+        5000.0,
+        1e-3,
+        ContactLaw::Paper,
+        1.0,
+    )
+};
+
+const CASES: [Case; 8] = [
     case("paper_5000rpm", 5000.0, 1e-3, ContactLaw::Paper, 1.0),
+    ISO6336,
     case("contact_loss_6700rpm", 6700.0, 1e-3, ContactLaw::Paper, 1.0),
     case(
         "contact_loss_6700rpm_kelvinVoigt",

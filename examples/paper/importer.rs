@@ -178,14 +178,10 @@ impl Fmu {
         Ok(value[0])
     }
 
-    /// fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode with
-    /// every parameter and input at its start value (the paper's case, docs/model.md section 8).
-    pub fn initialize(&mut self, start_time: f64) -> Result<(), ImportError> {
-        self.initialize_with(start_time, &[])
-    }
-
-    /// `initialize` with Integer or Enumeration parameters set by number first (an
-    /// Enumeration as FMI 2.0 sets it, e.g. `meshStiffness` = 2 for `iso6336`).
+    /// fmi2EnterInitializationMode, fmi2ExitInitializationMode with every parameter and
+    /// input at its start value (the paper's case, docs/model.md section 8) but `integers`:
+    /// Integer or Enumeration parameters set by number first (an Enumeration as FMI 2.0
+    /// sets it, e.g. `meshStiffness` = 2 for `iso6336`).
     pub fn initialize_with(
         &mut self,
         start_time: f64,

@@ -78,7 +78,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     // indicatif draws nothing when stderr is not a terminal (a CI log): then print a
     // line every tenth of the run instead.
     let lines = !std::io::stderr().is_terminal();
-    let mut progress = |run: &str, done: usize, total: usize| {
+    let progress = |run: &str, done: usize, total: usize| {
         let phase = if done <= plan.settle_periods {
             "settling"
         } else {
@@ -107,11 +107,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     write_csv(&rec, &csv)?;
     let summary = summary::summarize(&rec)?;
     let comparison = comparison::Comparison {
-        given: comparison::run_of(
-            "given",
-            comparison::stiffness_of(&args.fmu, &[])?,
-            &summary,
-        ),
+        given: comparison::run_of("given", comparison::stiffness_of(&args.fmu, &[])?, &summary),
         iso6336: comparison::run_of(
             "iso6336",
             comparison::stiffness_of(&args.fmu, &iso6336)?,

@@ -136,9 +136,10 @@ fn figure(path: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
     let iso = stiffness(MeshStiffness::Iso6336)?;
     let root = BitMapBackend::new(path, (1000, 520)).into_drawing_area();
     root.fill(&WHITE)?;
-    let (lo, hi) = given.iter().chain(&iso).fold((f64::MAX, f64::MIN), |(a, b), p| {
-        (a.min(p.1), b.max(p.1))
-    });
+    let (lo, hi) = given
+        .iter()
+        .chain(&iso)
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
     let span = hi - lo;
     let mut chart = ChartBuilder::on(&root)
         .caption(

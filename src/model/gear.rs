@@ -175,7 +175,11 @@ impl GearModel {
             cos_b: cb,
             b_n: p.b_n,
             k_mn: geo.k_mean,
-            k_ma: if iso { geo.k_mean * lines.bound() } else { p.k_ma },
+            k_ma: if iso {
+                geo.k_mean * lines.bound()
+            } else {
+                p.k_ma
+            },
             cm: 4.0 * p.zeta_m * p.zeta_m * geo.m_e,
             c0: 2.0 * p.zeta_m * (geo.k_mean * geo.m_e).sqrt(),
             z_p: p.z_p as f64,

@@ -3,7 +3,7 @@
 //! where a scalar coefficient took one more instruction per use to broadcast, and a
 //! coefficient of each helix two to gather (docs/decisions.md, "Performance").
 
-use super::contact_lines::{ContactLines, MAX_HARMONICS};
+use super::contact_lines::{ContactLines, MAX_HARMONICS, POLYNOMIAL_HARMONICS};
 use super::gear::Coeffs;
 use crate::pair::Pair;
 
@@ -27,10 +27,16 @@ pub(super) struct LaneCoeffs {
     pub(super) sin_e: Pair,
     pub(super) cos_e: Pair,
     pub(super) e_a: Pair,
-    /// `iso6336`: the contact-line series times K_mean, (a_k, b_k) of harmonic k + 1 in
-    /// both lanes; `harmonics` of them used (docs/model.md section 11).
-    pub(super) series: [(Pair, Pair); MAX_HARMONICS],
-    pub(super) harmonics: usize,
+    /// `iso6336`: the contact-line series times K_mean, (a_k, b_k) of harmonic k in both
+    /// lanes, two harmonics an entry ([2j + 1, 2j + 2]), zero beyond `meshHarmonics`;
+    /// `pairs` entries used (docs/model.md section 11).
+    pub(super) series: [[(Pair, Pair); 2]; MAX_HARMONICS / 2],
+    pub(super) pairs: usize,
+    /// Up to `POLYNOMIAL_HARMONICS` harmonics (`polynomial`): k = P(cos) + sin Q(cos),
+    /// the coefficients of P (K_mean included) and Q times K_mean.
+    pub(super) polynomial: bool,
+    pub(super) p: [Pair; 9],
+    pub(super) q: [Pair; 8],
     // The accelerations.
     pub(super) g: Pair,
     pub(super) pinion: BodyLanes,
@@ -60,6 +66,13 @@ impl LaneCoeffs {
     pub(super) fn new(c: &Coeffs, lines: &ContactLines, k_mean: f64) -> Self {
         let k = Pair::splat;
         let h = &c.helix;
+        let polynomial = if lines.n <= POLYNOMIAL_HARMONICS {
+            let (mut p, q) = lines.polynomials();
+            p[0] += 1.0;
+            (p.map(|x| k(k_mean * x)), q.map(|x| k(k_mean * x)))
+        } else {
+            ([k(0.0); 9], [k(0.0); 8])
+        };
         let helices = |f: fn(&super::gear::HelixCoeffs) -> f64| Pair::new(f(&h[0]), f(&h[1]));
         // [a_y, a_th], a_z (per helix), [k_y, c_y, k_z, c_z, k_lr, c_lr, k_t].
         let body =
@@ -92,10 +105,16 @@ impl LaneCoeffs {
             sin_e: helices(|h| h.sin_e),
             cos_e: helices(|h| h.cos_e),
             e_a: helices(|h| h.e_a),
-            series: lines
-                .harmonics
-                .map(|(a, b)| (k(k_mean * a), k(k_mean * b))),
-            harmonics: lines.n,
+            series: std::array::from_fn(|j| {
+                [0, 1].map(|i| {
+                    let (a, b) = lines.harmonics[2 * j + i];
+                    (k(k_mean * a), k(k_mean * b))
+                })
+            }),
+            pairs: lines.n.div_ceil(2),
+            polynomial: lines.n <= POLYNOMIAL_HARMONICS,
+            p: polynomial.0,
+            q: polynomial.1,
             g: k(c.g),
             pinion: body(
                 [c.a_py, c.a_pth],

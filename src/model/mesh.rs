@@ -197,30 +197,45 @@ impl GearModel {
         if c.te {
             let se = s * l.cos_e + co * l.sin_e;
             let ce = co * l.cos_e - s * l.sin_e;
-            (k, (l.e_m + l.e_a * se).to_array(), (l.e_a * ce * dphi).to_array())
+            (
+                k,
+                (l.e_m + l.e_a * se).to_array(),
+                (l.e_a * ce * dphi).to_array(),
+            )
         } else {
             (k, l.e_m.to_array(), [0.0; 2])
         }
     }
 
     /// K_mean (1 + sum_k a_k cos(k psi) + b_k sin(k psi)) from sin and cos of psi, both
-    /// helices: cos and sin of k psi by the Chebyshev recurrence
-    /// x_(k+1) = 2 cos(psi) x_k - x_(k-1), no further trigonometry.
+    /// helices, with no further trigonometry: cos(k psi) and sin(k psi) by the Chebyshev
+    /// recurrence x_(k+1) = 2 cos(psi) x_k - x_(k-1). Up to 8 harmonics (the default) the
+    /// recurrence is applied once, to the coefficients (`ContactLines::polynomials`), and
+    /// k = P(cos) + sin Q(cos) is two polynomials evaluated by Estrin's scheme: short in
+    /// latency, the right-hand side's chain of dependent evaluations runs through it.
+    /// Beyond, Clenshaw's form of the recurrence over the harmonics (`clenshaw`)
+    /// (docs/decisions.md, "ISO 6336 stiffness").
     #[inline(always)]
     pub(super) fn contact_line_stiffness(&self, s1: Pair, c1: Pair) -> Pair {
         let l = &self.lanes;
-        let two_c = c1 + c1;
-        let (a, b) = l.series[0];
-        let mut k = l.k_mn + a * c1 + b * s1;
-        let (mut c_prev, mut s_prev) = (Pair::splat(1.0), Pair::splat(0.0));
-        let (mut c_k, mut s_k) = (c1, s1);
-        for &(a, b) in &l.series[1..l.harmonics] {
-            let c_next = two_c * c_k - c_prev;
-            let s_next = two_c * s_k - s_prev;
-            k = k + a * c_next + b * s_next;
-            (c_prev, s_prev, c_k, s_k) = (c_k, s_k, c_next, s_next);
+        if l.polynomial {
+            let (p, q) = (&l.p, &l.q);
+            let x2 = c1 * c1;
+            let x4 = x2 * x2;
+            let x8 = x4 * x4;
+            let pf0 = (p[0] + p[1] * c1) + (p[2] + p[3] * c1) * x2;
+            let pf1 = (p[4] + p[5] * c1) + (p[6] + p[7] * c1) * x2;
+            let qf0 = (q[0] + q[1] * c1) + (q[2] + q[3] * c1) * x2;
+            let qf1 = (q[4] + q[5] * c1) + (q[6] + q[7] * c1) * x2;
+            let big_p = (pf0 + pf1 * x4) + p[8] * x8;
+            let big_q = qf0 + qf1 * x4;
+            return big_p + s1 * big_q;
         }
-        k
+        let (u1, u2, v1) = match l.pairs {
+            ..=8 => clenshaw::<8>(&l.series, c1),
+            _ => clenshaw::<16>(&l.series, c1),
+        };
+        l.k_mn + ((c1 * u1 - u2) + s1 * v1)
     }
 
     /// The deflections delta_i and their rates alone (what the thresholds' switching
@@ -305,4 +320,21 @@ impl GearModel {
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
         self.meshes(t, y, self.modes_of(t, y)).helix(i)
     }
+}
+
+/// Clenshaw's recurrence over the first `P` pairs of harmonics of `series` (see
+/// `contact_line_stiffness`): (u_1, u_2, v_1).
+#[inline(always)]
+fn clenshaw<const P: usize>(series: &[[(Pair, Pair); 2]], c1: Pair) -> (Pair, Pair, Pair) {
+    let two_c = c1 + c1;
+    let zero = Pair::splat(0.0);
+    let (mut u1, mut u2, mut v1, mut v2) = (zero, zero, zero, zero);
+    for h in series[..P].iter().rev() {
+        let u_hi = (h[1].0 - u2) + two_c * u1;
+        let v_hi = (h[1].1 - v2) + two_c * v1;
+        let u_lo = (h[0].0 - u1) + two_c * u_hi;
+        let v_lo = (h[0].1 - v1) + two_c * v_hi;
+        (u1, u2, v1, v2) = (u_lo, u_hi, v_lo, v_hi);
+    }
+    (u1, u2, v1)
 }

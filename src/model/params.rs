@@ -392,7 +392,10 @@ impl Params {
             ("J_g", self.j_g),
         ] {
             if value < 0.0 {
-                return Err(err(name, format!("must be >= 0, 0 for the default (got {value})")));
+                return Err(err(
+                    name,
+                    format!("must be >= 0, 0 for the default (got {value})"),
+                ));
             }
         }
         let max = super::geometry::contact_lines::MAX_HARMONICS as u32;
@@ -427,9 +430,7 @@ impl Params {
     pub fn warnings(&self) -> Vec<String> {
         match self.mesh_stiffness {
             MeshStiffness::Given => Vec::new(),
-            MeshStiffness::Iso6336 => {
-                super::geometry::involute::Involute::new(self).warnings(self)
-            }
+            MeshStiffness::Iso6336 => super::geometry::involute::Involute::new(self).warnings(self),
         }
     }
 

@@ -73,7 +73,10 @@ fn halving_the_tolerance_in_iso6336() {
     let r = rms_of(p, 1e-10);
     let change = (a - b).abs() / b;
     eprintln!("iso6336: RMS mesh force {a} (1e-6), {b} (5e-7), {r} (1e-10)");
-    assert!(change < 1e-6, "halving rtol changed the RMS force by {change:e}");
+    assert!(
+        change < 1e-6,
+        "halving rtol changed the RMS force by {change:e}"
+    );
     assert!((a - r).abs() / r < 1e-5, "rtol 1e-6 vs reference");
     assert!((b - r).abs() / r < 5e-6, "rtol 5e-7 vs reference");
 }

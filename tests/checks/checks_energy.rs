@@ -36,7 +36,10 @@ fn drift(p: Params, rtol: f64) -> (f64, usize) {
         let m = GearModel::new(p.clone()).unwrap();
         let k = [0.0, 1e-4, 3e-4].map(|t| m.mesh(0, t, &[0.0; 24]).k);
         let k_mean = m.geometry().k_mean;
-        assert!(k.iter().all(|k| (k - k_mean).abs() < 1e-12 * k_mean), "{k:?}");
+        assert!(
+            k.iter().all(|k| (k - k_mean).abs() < 1e-12 * k_mean),
+            "{k:?}"
+        );
     }
     let t = Torques::default();
     let eq = GearModel::new(Params {

@@ -16,7 +16,11 @@ fn mean_state(p: Params, t_settle: f64, what: &str) {
     if p.mesh_stiffness == MeshStiffness::Iso6336 {
         // The stiffness is constant (an integer overlap ratio).
         let k = [0.0, 1e-4, 3e-4].map(|t| sim.model().mesh(0, t, &sim.state()).k);
-        assert!(k.iter().all(|k| (k - geo.k_mean).abs() < 1e-12 * geo.k_mean), "{k:?}");
+        assert!(
+            k.iter()
+                .all(|k| (k - geo.k_mean).abs() < 1e-12 * geo.k_mean),
+            "{k:?}"
+        );
     }
     sim.advance_to(t_settle).unwrap();
     // Mean over 10 mesh periods, sampled 20 times per period.

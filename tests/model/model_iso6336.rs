@@ -3,9 +3,7 @@
 //! geometries.
 
 use double_helical_gear::model::contact_lines::ContactLines;
-use double_helical_gear::model::{
-    GearModel, Geometry, MeshPhase, MeshStiffness, Params, N_STATES,
-};
+use double_helical_gear::model::{GearModel, Geometry, MeshPhase, MeshStiffness, Params, N_STATES};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs()
@@ -51,11 +49,19 @@ fn iso_tr_6336_30_example_1() {
 fn papers_gear_from_its_geometry() {
     let p = iso(Params::default());
     let g = Geometry::new(&p);
-    assert!(close(g.eps_alpha, 1.7082, 1e-4), "eps_alpha {}", g.eps_alpha);
+    assert!(
+        close(g.eps_alpha, 1.7082, 1e-4),
+        "eps_alpha {}",
+        g.eps_alpha
+    );
     assert!(close(g.eps_beta, 0.5527, 1e-4), "eps_beta {}", g.eps_beta);
     assert!(close(g.c_th, 18.200, 1e-4), "c'_th {}", g.c_th);
     assert!(close(g.c_prime, 13.980, 1e-4), "c' {}", g.c_prime);
-    assert!(close(g.c_gamma_alpha, 21.406, 1e-4), "c_ga {}", g.c_gamma_alpha);
+    assert!(
+        close(g.c_gamma_alpha, 21.406, 1e-4),
+        "c_ga {}",
+        g.c_gamma_alpha
+    );
     assert!(close(g.k_mean, 6.60e8, 1e-3), "K_mean {}", g.k_mean);
     assert!(close(g.k_mean / p.k_mn, 1.10, 1e-2), "10% above K_mn");
     // No profile shift: the working centre distance is the reference one.
@@ -63,8 +69,7 @@ fn papers_gear_from_its_geometry() {
     // n_E1 from the wheels' inertias reduced to the line of action, per mm of face width.
     let (jp, jg) = (2.0 * g.j_pinion_half, 2.0 * g.j_gear_half);
     let m_red = jp * jg / (jp * g.rb_gear.powi(2) + jg * g.rb_pinion.powi(2)) / 60.0;
-    let n_e1 =
-        30000.0 / (std::f64::consts::PI * 30.0) * (g.c_gamma_alpha / m_red).sqrt();
+    let n_e1 = 30000.0 / (std::f64::consts::PI * 30.0) * (g.c_gamma_alpha / m_red).sqrt();
     assert!(close(g.n_e1, n_e1, 1e-12), "n_E1 {} vs {n_e1}", g.n_e1);
     // The harmonics of docs/model.md section 11: 0.168, 0.017, 0.008, 0.004, 0.006.
     let lines = g.contact_lines(&p);
@@ -87,7 +92,11 @@ fn light_load_lowers_the_stiffness() {
     // A tenth of it: (10.9 / 100)^0.25 of the full-load stiffness.
     let light = Geometry::loaded(&p, Some(30.0));
     let w = 30.0 / full.r_pinion / 60.0;
-    assert!(close(light.k_mean / full.k_mean, (w / 100.0).powf(0.25), 1e-12));
+    assert!(close(
+        light.k_mean / full.k_mean,
+        (w / 100.0).powf(0.25),
+        1e-12
+    ));
 }
 
 #[test]
@@ -111,18 +120,22 @@ fn the_wheels_inertias_as_data() {
 /// sin_cos per harmonic, both phase sources, with phases and a transmission error.
 #[test]
 fn recurrence_matches_the_series() {
-    for (phase, e_a) in [
-        (MeshPhase::Time, 0.0),
-        (MeshPhase::Angle, 0.0),
-        (MeshPhase::Time, 2e-6),
-        (MeshPhase::Angle, 2e-6),
-    ] {
+    // 1, 3 and 8 harmonics: the polynomials in cos; 12 and 32: Clenshaw's recurrence.
+    let cases = [
+        (MeshPhase::Time, 0.0, 8),
+        (MeshPhase::Angle, 0.0, 8),
+        (MeshPhase::Time, 2e-6, 3),
+        (MeshPhase::Angle, 2e-6, 1),
+        (MeshPhase::Angle, 0.0, 12),
+        (MeshPhase::Time, 2e-6, 32),
+    ];
+    for (phase, e_a, harmonics) in cases {
         let p = iso(Params {
             mesh_phase: phase,
             phi_k_l: 0.3,
             phi_k_r: -1.1,
             e_a_l: e_a,
-            mesh_harmonics: 32,
+            mesh_harmonics: harmonics,
             ..Params::default()
         });
         let model = GearModel::new(p.clone()).unwrap();
@@ -142,7 +155,7 @@ fn recurrence_matches_the_series() {
                 let k = model.mesh(helix, t, &y).k;
                 assert!(
                     (k - expected).abs() < 1e-11 * g.k_mean,
-                    "{phase:?} e_a {e_a} helix {helix} t {t}: {k} vs {expected}"
+                    "{phase:?} e_a {e_a} N {harmonics} helix {helix} t {t}: {k} vs {expected}"
                 );
             }
         }

@@ -6,6 +6,8 @@ use std::f64::consts::PI;
 
 /// Most harmonics of the series (the parameter `meshHarmonics`, 1..32).
 pub const MAX_HARMONICS: usize = 32;
+/// Most harmonics summed as two polynomials in cos(phi) (`ContactLines::polynomials`).
+pub const POLYNOMIAL_HARMONICS: usize = 8;
 
 /// sinc(u) = sin(pi u) / (pi u), 1 at 0.
 pub fn sinc(u: f64) -> f64 {
@@ -53,6 +55,43 @@ impl ContactLines {
             l += a * c + b * s;
         }
         l
+    }
+
+    /// The series (n <= `POLYNOMIAL_HARMONICS`) as polynomials in x = cos(phi):
+    /// L / L_mean - 1 = P(x) + sin(phi) Q(x), since cos(k phi) = T_k(x) and
+    /// sin(k phi) = sin(phi) U_(k-1)(x), the Chebyshev polynomials of the first and second
+    /// kind, whose monomial coefficients follow T_(k+1) = 2 x T_k - T_(k-1) (and the same
+    /// for U from U_0 = 1, U_1 = 2 x). Returns the coefficients of x^0..x^8 of P and
+    /// x^0..x^7 of Q (at most 2^7 times a harmonic: no loss of precision at this degree).
+    pub fn polynomials(&self) -> ([f64; 9], [f64; 8]) {
+        assert!(self.n <= POLYNOMIAL_HARMONICS, "{} harmonics", self.n);
+        let (mut p, mut q) = ([0.0; 9], [0.0; 8]);
+        // T_(k-1), T_k and U_(k-2), U_(k-1) as monomial coefficients, from k = 1.
+        let (mut t_prev, mut t) = ([0.0; 10], [0.0; 10]);
+        let (mut u_prev, mut u) = ([0.0; 10], [0.0; 10]);
+        t_prev[0] = 1.0;
+        t[1] = 1.0;
+        u[0] = 1.0;
+        for (a, b) in self.harmonics.iter().take(self.n) {
+            for m in 0..9 {
+                p[m] += a * t[m];
+            }
+            for m in 0..8 {
+                q[m] += b * u[m];
+            }
+            let next = |x: &[f64; 10], prev: &[f64; 10]| {
+                let mut n = [0.0; 10];
+                for m in 0..10 {
+                    let shifted = if m > 0 { 2.0 * x[m - 1] } else { 0.0 };
+                    n[m] = shifted - prev[m];
+                }
+                n
+            };
+            let t_next = next(&t, &t_prev);
+            let u_next = next(&u, &u_prev);
+            (t_prev, t, u_prev, u) = (t, t_next, u, u_next);
+        }
+        (p, q)
     }
 
     /// Sum of the harmonics' amplitudes: L / L_mean stays within 1 -+ this.

@@ -41,7 +41,11 @@ impl IsoStiffness {
         let virtual_teeth = |z: u32| f64::from(z) / (cos2_b * p.beta.cos());
         let (zn_p, zn_g) = (virtual_teeth(p.z_p), virtual_teeth(p.z_g));
         let (x_p, x_g) = (p.x_p, p.x_g);
-        let q = C[0] + C[1] / zn_p + C[2] / zn_g + C[3] * x_p + C[4] * x_p / zn_p
+        let q = C[0]
+            + C[1] / zn_p
+            + C[2] / zn_g
+            + C[3] * x_p
+            + C[4] * x_p / zn_p
             + C[5] * x_g
             + C[6] * x_g / zn_g
             + C[7] * x_p * x_p
