@@ -185,3 +185,54 @@ fn validity_limits_are_warnings() {
     assert_eq!(raw.step(c, 0.0, 1e-4), OK);
     raw.free(c);
 }
+
+/// FMU states under `iso6336`: the steps after fmi2SetFMUstate repeat bit for bit, and a
+/// serialized state continues in a fresh instance set to `given` (the state brings its
+/// parameters along).
+#[test]
+fn fmu_state_repeats_the_steps_in_iso6336() {
+    let import = import();
+    let names = ["mesh.left.F", "mesh.left.k", "gear.left.y", "pinion.w"];
+    let vrs: Vec<u32> = names.iter().map(|n| vr(&import, n)).collect();
+    let read = |instance: &mut fmi::fmi2::instance::InstanceCS| {
+        let mut v = [0.0; 4];
+        instance.get_real(&vrs, &mut v).expect("get_real");
+        v
+    };
+    let mut instance = import
+        .instantiate_cs("iso6336 state", false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None).expect("init");
+    instance
+        .set_integer(&[vr(&import, "meshStiffness")], &[ISO6336])
+        .expect("meshStiffness");
+    FmiInstance::exit_initialization_mode(&mut instance).expect("exit init");
+    let h = 1e-4;
+    let steps = |instance: &mut fmi::fmi2::instance::InstanceCS, from: usize, n: usize| {
+        for k in from..from + n {
+            instance.do_step(k as f64 * h, h, true).expect("do_step");
+        }
+    };
+    steps(&mut instance, 0, 20);
+    let state = instance.get_fmu_state().expect("get_fmu_state");
+    let bytes = instance.serialize_fmu_state(&state).expect("serialize");
+    steps(&mut instance, 20, 15);
+    let first = read(&mut instance);
+    instance.set_fmu_state(&state).ok().expect("set_fmu_state");
+    steps(&mut instance, 20, 15);
+    assert_eq!(read(&mut instance), first);
+    let mut fresh = import
+        .instantiate_cs("fresh", false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut fresh, None, 0.0, None).expect("init");
+    FmiInstance::exit_initialization_mode(&mut fresh).expect("exit init");
+    let restored = fresh.deserialize_fmu_state(&bytes).expect("deserialize");
+    fresh.set_fmu_state(&restored).ok().expect("set_fmu_state");
+    let mut stiffness = [0];
+    fresh
+        .get_integer(&[vr(&import, "meshStiffness")], &mut stiffness)
+        .expect("get_integer");
+    assert_eq!(stiffness, [ISO6336]);
+    steps(&mut fresh, 20, 15);
+    assert_eq!(read(&mut fresh), first);
+}

@@ -4,7 +4,9 @@
 //! bisection on the indicators) against the Co-Simulation interface at a tight tolerance.
 
 use crate::fmu_support::*;
-use double_helical_gear::model::{ContactMode, GearModel, Params, Torques, N_STATES};
+use double_helical_gear::model::{
+    ContactMode, GearModel, MeshStiffness, Params, Torques, N_STATES,
+};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceME, ModelExchange};
@@ -154,7 +156,7 @@ const SAMPLE: f64 = 1e-5;
 fn euler(
     import: &Fmi2Import,
     reals: &[(&str, f64)],
-    law: i32,
+    (law, stiffness): (i32, i32),
     t_end: f64,
 ) -> (Vec<[f64; 2]>, Vec<f64>) {
     let mut me: InstanceME = import.instantiate_me("euler", false, false).unwrap();
@@ -162,7 +164,8 @@ fn euler(
     for (name, value) in reals {
         me.set_real(&[vr(import, name)], &[*value]).unwrap();
     }
-    me.set_integer(&[vr(import, "contactLaw")], &[law]).unwrap();
+    let laws = [vr(import, "contactLaw"), vr(import, "meshStiffness")];
+    me.set_integer(&laws, &[law, stiffness]).unwrap();
     FmiInstance::exit_initialization_mode(&mut me).unwrap();
     let mut flags = EventFlags::default();
     event_iteration(&mut me, &mut flags);
@@ -262,7 +265,7 @@ fn event_iteration(me: &mut InstanceME, flags: &mut EventFlags) {
 fn co_simulation(
     import: &Fmi2Import,
     reals: &[(&str, f64)],
-    law: i32,
+    (law, stiffness): (i32, i32),
     t_end: f64,
 ) -> (Vec<[f64; 2]>, Vec<f64>) {
     let all: Vec<(&str, f64)> = reals
@@ -275,7 +278,8 @@ fn co_simulation(
     for (name, value) in &all {
         cs.set_real(&[vr(import, name)], &[*value]).unwrap();
     }
-    cs.set_integer(&[vr(import, "contactLaw")], &[law]).unwrap();
+    let laws = [vr(import, "contactLaw"), vr(import, "meshStiffness")];
+    cs.set_integer(&laws, &[law, stiffness]).unwrap();
     FmiInstance::exit_initialization_mode(&mut cs).unwrap();
     let forces = [vr(import, "mesh.left.F"), vr(import, "mesh.right.F")];
     let n = (t_end / SAMPLE).round() as usize;
@@ -296,6 +300,10 @@ fn co_simulation(
             1 => double_helical_gear::model::ContactLaw::Paper,
             2 => double_helical_gear::model::ContactLaw::KelvinVoigt,
             _ => double_helical_gear::model::ContactLaw::NoTension,
+        },
+        mesh_stiffness: match stiffness {
+            1 => MeshStiffness::Given,
+            _ => MeshStiffness::Iso6336,
         },
         ..Params::default()
     };
@@ -331,18 +339,22 @@ fn instants(times: &[f64]) -> Vec<f64> {
 
 #[test]
 fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
+    // kelvinVoigt and noTension with the paper's stiffness at 6700 rpm, kelvinVoigt with
+    // the stiffness from the geometry (meshStiffness = iso6336, docs/model.md section 11)
+    // at 7000 rpm, where its teeth lose contact.
+    let cases = [
+        ("kelvinVoigt", (2, 1), 6700.0),
+        ("noTension", (3, 1), 6700.0),
+        ("kelvinVoigt iso6336", (2, 2), 7000.0),
+    ];
     let import = import();
-    let speed = 6700.0 * PI / 30.0;
-    let reals = [("speed", speed)];
-    let f_st = GearModel::new(Params {
-        speed,
-        ..Params::default()
-    })
-    .unwrap()
-    .static_force(Torques::default());
+    let f_st = GearModel::new(Params::default())
+        .unwrap()
+        .static_force(Torques::default());
     let t_end = 1e-2;
     let mut failures = Vec::new();
-    for (name, law) in [("kelvinVoigt", 2), ("noTension", 3)] {
+    for (name, law, rpm) in cases {
+        let reals = [("speed", rpm * PI / 30.0)];
         let (me, me_events) = euler(&import, &reals, law, t_end);
         let me_events = instants(&me_events);
         let (cs, cs_events) = co_simulation(&import, &reals, law, t_end);
@@ -358,7 +370,7 @@ fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
             .collect();
         let worst_shift = shifts.iter().copied().fold(0.0, f64::max);
         println!(
-            "symplectic Euler h = {H:e} s vs CS rtol 1e-9, 6700 rpm {name}, {t_end} s: \
+            "symplectic Euler h = {H:e} s vs CS rtol 1e-9, {rpm} rpm {name}, {t_end} s: \
              |dF| <= {worst:.2e} F_st, {} events (CS {}), |dt| <= {worst_shift:.2e} s",
             me_events.len(),
             cs_events.len()

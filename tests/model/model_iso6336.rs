@@ -3,7 +3,10 @@
 //! geometries.
 
 use double_helical_gear::model::contact_lines::ContactLines;
-use double_helical_gear::model::{GearModel, Geometry, MeshPhase, MeshStiffness, Params, N_STATES};
+use double_helical_gear::model::{
+    GearModel, GearSystem, Geometry, MeshPhase, MeshStiffness, Params, TorqueRamp, Torques,
+    N_STATES,
+};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs()
@@ -158,6 +161,41 @@ fn recurrence_matches_the_series() {
                     "{phase:?} e_a {e_a} N {harmonics} helix {helix} t {t}: {k} vs {expected}"
                 );
             }
+        }
+    }
+}
+
+/// The output derivative of the stiffness (FMI 3.0's output derivatives, a central
+/// difference along the solution) against the series' derivative in `meshPhase = time`.
+#[test]
+fn stiffness_rate_is_the_series_derivative() {
+    let p = iso(Params {
+        mesh_phase: MeshPhase::Time,
+        phi_k_r: 0.7,
+        ..Params::default()
+    });
+    let model = GearModel::new(p.clone()).unwrap();
+    let g = model.geometry();
+    let lines = g.contact_lines(&p);
+    let y = model.initial_state(Torques::default()).unwrap();
+    let system = GearSystem::new(&model, TorqueRamp::constant(Torques::default()), 0.0, &y);
+    for i in 0..20 {
+        let t = i as f64 * 3.3e-5;
+        let rates = system.output_rates(t, &y);
+        for (helix, phi_k) in [(0, 0.0), (1, 0.7)] {
+            let phi = g.w_h * t + phi_k;
+            let expected: f64 = (lines.harmonics.iter().take(lines.n).enumerate())
+                .map(|(j, (a, b))| {
+                    let k = (j + 1) as f64;
+                    let (s, c) = (k * phi).sin_cos();
+                    g.k_mean * g.w_h * k * (b * c - a * s)
+                })
+                .sum();
+            let rate = rates.mesh[helix].stiffness;
+            assert!(
+                (rate - expected).abs() < 1e-6 * g.k_mean * g.w_h,
+                "t {t} helix {helix}: {rate} vs {expected}"
+            );
         }
     }
 }

@@ -2,7 +2,8 @@
 //! formulas written out by hand, at arbitrary states; the torsional lock; the torque ramp.
 
 use double_helical_gear::model::{
-    mesh, ContactLaw, GearModel, GearSystem, MeshPhase, Params, TorqueRamp, Torques, GEAR, PINION,
+    mesh, ContactLaw, GearModel, GearSystem, MeshPhase, MeshStiffness, Params, TorqueRamp, Torques,
+    GEAR, PINION,
 };
 use double_helical_gear::solver::OdeSystem;
 
@@ -298,11 +299,18 @@ fn forces_of_the_right_hand_side_are_the_reported_ones_bit_for_bit() {
         ContactLaw::KelvinVoigt,
         ContactLaw::NoTension,
     ];
-    for (n, law) in laws.into_iter().enumerate() {
+    // Both stiffness laws: `iso6336` goes through the same helix law.
+    let stiffnesses = [MeshStiffness::Given, MeshStiffness::Iso6336];
+    for (n, (law, stiffness)) in laws
+        .into_iter()
+        .flat_map(|law| stiffnesses.map(|s| (law, s)))
+        .enumerate()
+    {
         for phase in [MeshPhase::Angle, MeshPhase::Time] {
             let p = Params {
                 contact_law: law,
                 mesh_phase: phase,
+                mesh_stiffness: stiffness,
                 e_a_l: 2e-6,
                 phi_e_r: 0.4,
                 ..d.clone()

@@ -1,7 +1,7 @@
 //! `Simulation::continue_at`, the step from one sweep point to the next: it must keep
 //! every displacement and vibratory velocity and change only the rigid rolling speed.
 
-use double_helical_gear::model::{Params, Torques, GEAR, N_DOF, PINION};
+use double_helical_gear::model::{MeshStiffness, Params, Torques, GEAR, N_DOF, PINION};
 use double_helical_gear::simulation::{SimError, Simulation, SolverOptions};
 use std::f64::consts::PI;
 
@@ -97,4 +97,44 @@ fn continue_at_refuses_bad_parameters_by_name() {
         Err(SimError::Param(e)) => assert_eq!(e.parameter, "K_ma"),
         other => panic!("expected a K_ma parameter error, got {other:?}"),
     }
+}
+
+/// A sweep under `meshStiffness = iso6336` (docs/model.md section 11): the next point
+/// keeps the stiffness of the geometry (the same K_mean at the same torques) and the
+/// vibratory state, and runs on.
+#[test]
+fn continue_at_in_iso6336() {
+    let iso = |speed_rpm: f64| Params {
+        speed: rpm(speed_rpm),
+        mesh_stiffness: MeshStiffness::Iso6336,
+        ..Params::default()
+    };
+    let mut sim = Simulation::new(
+        iso(5000.0),
+        SolverOptions::default(),
+        Torques::default(),
+        0.0,
+    )
+    .unwrap();
+    sim.advance_to(20.0 * 2.0 * PI / (30.0 * rpm(5000.0)))
+        .unwrap();
+    let mut next = sim
+        .continue_at(iso(5300.0))
+        .expect("continuation at 5300 rpm");
+    assert_eq!(next.geometry().k_mean, sim.geometry().k_mean);
+    assert!(next.geometry().k_mean > 1.09 * Params::default().k_mn);
+    for i in 0..2 {
+        assert_eq!(
+            next.outputs().mesh[i].deflection,
+            sim.outputs().mesh[i].deflection
+        );
+        assert_eq!(
+            next.outputs().mesh[i].stiffness,
+            sim.outputs().mesh[i].stiffness
+        );
+    }
+    let t0 = next.time();
+    next.advance_to(t0 + 0.01).expect("runs at 5300 rpm");
+    let speed = next.outputs().pinion_speed;
+    assert!((speed - rpm(5300.0)).abs() < 1e-3 * rpm(5300.0));
 }
