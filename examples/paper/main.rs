@@ -114,8 +114,17 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             &summary::summarize(&rec_iso)?,
         ),
     };
-    let mut json = serde_json::to_value(&summary)?;
-    json["stiffness_comparison"] = serde_json::to_value(&comparison)?;
+    // The summary's keys in their order, then the comparison.
+    #[derive(serde::Serialize)]
+    struct WithComparison<'a> {
+        #[serde(flatten)]
+        summary: &'a summary::Summary,
+        stiffness_comparison: &'a comparison::Comparison,
+    }
+    let json = WithComparison {
+        summary: &summary,
+        stiffness_comparison: &comparison,
+    };
     std::fs::write(
         args.out.join("summary.json"),
         serde_json::to_string_pretty(&json)? + "\n",

@@ -4,8 +4,9 @@
 //!
 //!     cargo run --release --example stiffness [-- --out docs/figures]
 //!
-//! Writes `stiffness_given_vs_iso6336.png` and `five_gears.md` to `results/stiffness/`
-//! (the default) or to the directory given with `--out`.
+//! Writes `stiffness_given_vs_iso6336.png` to `results/stiffness/` (the default) or to the
+//! directory given with `--out`, and the table (printed too) to `--table`
+//! (`results/stiffness/five_gears.md`).
 
 use clap::Parser;
 use double_helical_gear::model::{GearModel, MeshPhase, MeshStiffness, Params, N_STATES};
@@ -16,9 +17,12 @@ use std::path::PathBuf;
 #[derive(Parser, Debug)]
 #[command(about = "k(t) given vs iso6336 and the table of five gears")]
 struct Args {
-    /// Output directory.
+    /// Output directory of the figure.
     #[arg(long, default_value = "results/stiffness")]
     out: PathBuf,
+    /// The table of five gears (Markdown).
+    #[arg(long, default_value = "results/stiffness/five_gears.md")]
+    table: PathBuf,
 }
 
 const FONT: &str = "sans-serif";
@@ -191,8 +195,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let png = args.out.join("stiffness_given_vs_iso6336.png");
     figure(&png)?;
     let table = table()?;
-    std::fs::write(args.out.join("five_gears.md"), &table)?;
+    if let Some(dir) = args.table.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(&args.table, &table)?;
     print!("{table}");
-    println!("wrote {} and five_gears.md", png.display());
+    println!("wrote {} and {}", png.display(), args.table.display());
     Ok(())
 }

@@ -5,6 +5,7 @@
 mod energy;
 mod equilibrium;
 mod gear;
+mod gear_data;
 mod geometry;
 mod lanes;
 pub mod mesh;

@@ -4,6 +4,8 @@
 
 #[path = "../../examples/paper/analysis.rs"]
 mod analysis;
+#[path = "../../examples/paper/comparison.rs"]
+mod comparison;
 #[path = "../../examples/paper/figures.rs"]
 mod figures;
 #[path = "../../examples/paper/forces.rs"]
@@ -23,5 +25,6 @@ mod parameters;
 #[path = "../../examples/sweep/statistics.rs"]
 mod statistics;
 
+mod paper_comparison;
 mod paper_summary;
 mod sweep_statistics;

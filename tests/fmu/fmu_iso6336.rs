@@ -5,7 +5,7 @@
 use crate::fmu3_support::*;
 use crate::fmu_support::{import, vr};
 use fmi::fmi2::instance::{CoSimulation, Common};
-use fmi::traits::FmiInstance;
+use fmi::traits::{FmiInstance, FmiStatus};
 use std::f64::consts::PI;
 
 const WARNING: fmi_sys::fmi3::fmi3Status = fmi_sys::fmi3::fmi3Status_fmi3Warning;

@@ -358,10 +358,17 @@ fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
         let (me, me_events) = euler(&import, &reals, law, t_end);
         let me_events = instants(&me_events);
         let (cs, cs_events) = co_simulation(&import, &reals, law, t_end);
-        let worst = me
-            .iter()
-            .zip(&cs)
-            .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st)
+        // kelvinVoigt's force jumps at impact and separation, and the two runs' switching
+        // times agree to H (checked below): a sample within 2 H of a switch may lie on
+        // either side of the jump in either run, so it is not compared.
+        let near_switch = |k: usize| {
+            let t = (k + 1) as f64 * SAMPLE;
+            (me_events.iter().chain(&cs_events)).any(|e| (e - t).abs() < 2.0 * H)
+        };
+        let skipped = (0..me.len()).filter(|&k| near_switch(k)).count();
+        let worst = (me.iter().zip(&cs).enumerate())
+            .filter(|(k, _)| !near_switch(*k))
+            .map(|(_, (a, b))| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st)
             .fold(0.0, f64::max);
         let shifts: Vec<f64> = me_events
             .iter()
@@ -371,7 +378,8 @@ fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
         let worst_shift = shifts.iter().copied().fold(0.0, f64::max);
         println!(
             "symplectic Euler h = {H:e} s vs CS rtol 1e-9, {rpm} rpm {name}, {t_end} s: \
-             |dF| <= {worst:.2e} F_st, {} events (CS {}), |dt| <= {worst_shift:.2e} s",
+             |dF| <= {worst:.2e} F_st ({skipped} samples within 2 h of a switch not \
+             compared), {} events (CS {}), |dt| <= {worst_shift:.2e} s",
             me_events.len(),
             cs_events.len()
         );
