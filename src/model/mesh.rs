@@ -141,12 +141,15 @@ impl GearModel {
     fn excitations(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         let h = &c.helix;
-        if c.iso {
-            return self.contact_line_excitations(t, y);
-        }
+        // `iso6336` (c.iso) implies a varying stiffness: tested only on the branches that
+        // vary it, so that `given` keeps its branches as they were.
         if c.time_phase && (c.te || c.varying_k) {
             // One sin_cos for both helices.
             let sc = trig::sin_cos(c.w_h * t);
+            if c.iso {
+                let (s, co) = (Pair::splat(sc.0), Pair::splat(sc.1));
+                return self.contact_line_excitations(s, co, Pair::splat(c.w_h));
+            }
             let (k0, e0, de0) = self.excitation(0, sc, c.w_h);
             let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
             return ([k0, k1], [e0, e1], [de0, de1]);
@@ -154,47 +157,42 @@ impl GearModel {
         let (phase, dphase) = self.phases(t, y);
         if c.te {
             let (s, co) = trig::sin_cos2(phase);
+            if c.iso {
+                let (s, co) = (Pair::from_array(s), Pair::from_array(co));
+                return self.contact_line_excitations(s, co, Pair::from_array(dphase));
+            }
             let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
             let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
             let l = &self.lanes;
-            let s = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k).0;
-            let k = l.k_mn + l.k_ma * s;
+            let (s, co) = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k);
+            let k = if c.iso {
+                self.contact_line_stiffness(s, co)
+            } else {
+                l.k_mn + l.k_ma * s
+            };
             (k.to_array(), l.e_m.to_array(), [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
     }
 
-    /// `iso6336` (docs/model.md section 11): k_i = K_mean L(phi_i + phi_k,i) / L_mean, from
-    /// one sin_cos of the phase (one for both helices in `meshPhase = time`), and the
-    /// transmission error from the same sin_cos by the addition theorems.
+    /// `iso6336` (docs/model.md section 11) from sin and cos of the phase phi_i (`s`, `co`)
+    /// and its rate: k_i = K_mean L(phi_i + phi_k,i) / L_mean and the transmission error,
+    /// both by the addition theorems.
     #[inline(always)]
     fn contact_line_excitations(
         &self,
-        t: f64,
-        y: &[f64; N_STATES],
+        s: Pair,
+        co: Pair,
+        dphi: Pair,
     ) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        let c = &self.coeffs;
         let l = &self.lanes;
-        let (s, co, dphi) = if c.time_phase {
-            let (s, co) = trig::sin_cos(c.w_h * t);
-            (Pair::splat(s), Pair::splat(co), Pair::splat(c.w_h))
-        } else {
-            let (phase, dphase) = self.phases(t, y);
-            if !c.te {
-                let (sk, ck) = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k);
-                let k = self.contact_line_stiffness(sk, ck);
-                return (k.to_array(), l.e_m.to_array(), [0.0; 2]);
-            }
-            let (s, co) = trig::sin_cos_pair(Pair::from_array(phase));
-            (s, co, Pair::from_array(dphase))
-        };
         let sk = s * l.cos_k + co * l.sin_k;
         let ck = co * l.cos_k - s * l.sin_k;
         let k = self.contact_line_stiffness(sk, ck).to_array();
-        if c.te {
+        if self.coeffs.te {
             let se = s * l.cos_e + co * l.sin_e;
             let ce = co * l.cos_e - s * l.sin_e;
             (
