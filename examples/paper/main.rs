@@ -85,7 +85,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             "recording"
         };
         if lines {
-            if done % (total / 10).max(1) == 0 || done == total {
+            if done.is_multiple_of((total / 10).max(1)) || done == total {
                 eprintln!("{run}: {phase}: {done}/{total} mesh periods");
             }
         } else {

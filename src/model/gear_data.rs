@@ -53,7 +53,7 @@ impl Params {
             let g = Geometry::new(self);
             let lines = g.contact_lines(self);
             let minimum = lines.minimum();
-            if !(minimum > 0.0) {
+            if minimum.is_nan() || minimum <= 0.0 {
                 return Err(err(
                     "meshHarmonics",
                     format!(

@@ -21,28 +21,29 @@ pub(super) struct LaneCoeffs {
     pub(super) z_p: Pair,
     pub(super) phi_k: Pair,
     pub(super) e_m: Pair,
-    /// sin, cos of phi_k,i and of phi_e,i, and e_a,i (the `iso6336` excitation).
-    pub(super) sin_k: Pair,
-    pub(super) cos_k: Pair,
-    pub(super) sin_e: Pair,
-    pub(super) cos_e: Pair,
-    pub(super) e_a: Pair,
-    /// `iso6336`: the contact-line series times K_mean, (a_k, b_k) of harmonic k in both
-    /// lanes, two harmonics an entry ([2j + 1, 2j + 2]), zero beyond `meshHarmonics`;
-    /// `pairs` entries used (docs/model.md section 11).
-    pub(super) series: [[(Pair, Pair); 2]; MAX_HARMONICS / 2],
-    pub(super) pairs: usize,
-    /// Up to `POLYNOMIAL_HARMONICS` harmonics (`polynomial`): k = P(cos) + sin Q(cos),
-    /// the coefficients of P (K_mean included) and Q times K_mean.
-    pub(super) polynomial: bool,
-    pub(super) p: [Pair; 9],
-    pub(super) q: [Pair; 8],
     // The accelerations.
     pub(super) g: Pair,
     pub(super) pinion: BodyLanes,
     pub(super) gear: BodyLanes,
     /// Angular accelerations per N m of (motor, load): `tp`, `tg`.
     pub(super) torque: Pair,
+    // `iso6336` (after the rest: the `given` coefficients stay together).
+    /// sin, cos of phi_k,i and of phi_e,i, and e_a,i (the `iso6336` excitation).
+    pub(super) sin_k: Pair,
+    pub(super) cos_k: Pair,
+    pub(super) sin_e: Pair,
+    pub(super) cos_e: Pair,
+    pub(super) e_a: Pair,
+    /// Up to `POLYNOMIAL_HARMONICS` harmonics (`polynomial`): k = P(cos) + sin Q(cos),
+    /// the coefficients of P (K_mean included) and Q times K_mean.
+    pub(super) polynomial: bool,
+    pub(super) p: [Pair; 9],
+    pub(super) q: [Pair; 8],
+    /// `iso6336`: the contact-line series times K_mean, (a_k, b_k) of harmonic k in both
+    /// lanes, two harmonics an entry ([2j + 1, 2j + 2]), zero beyond `meshHarmonics`;
+    /// `pairs` entries used (docs/model.md section 11).
+    pub(super) series: [[(Pair, Pair); 2]; MAX_HARMONICS / 2],
+    pub(super) pairs: usize,
 }
 
 /// One body's acceleration coefficients (`Coeffs` has the meaning of each: `a_y` is

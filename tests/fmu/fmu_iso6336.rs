@@ -85,12 +85,15 @@ fn stiffness_over_a_mesh_period_is_the_series() {
     FmiInstance::terminate(&mut instance).expect("terminate");
 }
 
+/// A refused geometry: the Float64 and the Integer parameters set, the message's start.
+type Refusal<'a> = (&'a [(&'a str, f64)], &'a [(&'a str, i64)], &'a str);
+
 /// Each refused geometry: fmi3ExitInitializationMode answers Error with a message naming
 /// the quantity and its value; the serialized instance differs from the one before only
 /// in its phase (initialization mode -> error), and it goes back to it by fmi3SetFMUState.
 #[test]
 fn refused_geometry_changes_nothing_but_the_phase() {
-    let cases: [(&[(&str, f64)], &[(&str, i64)], &str); 4] = [
+    let cases: [Refusal; 4] = [
         (
             &[("h_aP", 0.4)],
             &[],

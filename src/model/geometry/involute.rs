@@ -114,7 +114,8 @@ impl Involute {
     pub fn check(&self, p: &Params) -> Result<(), ParamError> {
         let wheels = [("pinion", "x_p"), ("gear", "x_g")];
         for (i, (wheel, shift)) in wheels.into_iter().enumerate() {
-            if !(self.tip_thickness[i] > 0.0) {
+            let s_at = self.tip_thickness[i];
+            if s_at.is_nan() || s_at <= 0.0 {
                 return Err(refused(
                     shift,
                     format!(
@@ -128,7 +129,8 @@ impl Involute {
         }
         for (i, (wheel, shift)) in wheels.into_iter().enumerate() {
             let mate = wheels[1 - i].0;
-            if !(self.flank_start[i] >= 0.0) {
+            let start = self.flank_start[i];
+            if start.is_nan() || start < 0.0 {
                 return Err(refused(
                     shift,
                     format!(
@@ -149,7 +151,7 @@ impl Involute {
                 ),
             ));
         }
-        if !(self.eps_alpha >= 1.0) {
+        if self.eps_alpha.is_nan() || self.eps_alpha < 1.0 {
             return Err(refused(
                 "eps_alpha",
                 format!(
