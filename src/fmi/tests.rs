@@ -37,7 +37,8 @@ fn table_is_sorted_and_complete() {
     let count = |f: fn(Kind) -> bool| table::VARIABLES.iter().filter(|v| f(v.kind)).count();
     // docs/model.md section 7: 2 x 9 per helix (with the deflection rate), 2 totals, 4
     // speeds/angles, 12 coordinates, 12 p, 8 reactions; section 8: 36 parameters and 4
-    // options; 3 solver options.
+    // options; section 11: 11 parameters (the gear data, meshHarmonics) and 1 option
+    // (meshStiffness); 3 solver options.
     assert_eq!(
         count(|k| matches!(k, Kind::RealOutput(_) | Kind::IntegerOutput(_))),
         56
@@ -51,9 +52,10 @@ fn table_is_sorted_and_complete() {
                 | Kind::BooleanParameter(_)
         )
     });
-    assert_eq!(parameters, 36 + 4 + 3);
+    assert_eq!(parameters, 36 + 4 + 11 + 1 + 3);
     assert_eq!(count(|k| matches!(k, Kind::RealInput(_))), 2);
-    assert_eq!(count(|k| matches!(k, Kind::RealCalculated(_))), 8);
+    // Section 2's 7 and F_st; section 11's 8.
+    assert_eq!(count(|k| matches!(k, Kind::RealCalculated(_))), 8 + 8);
 }
 
 struct Silent;
