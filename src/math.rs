@@ -55,6 +55,18 @@ pub fn ln(x: f64) -> f64 {
     libm::log(x)
 }
 
+/// acos(x).
+#[inline(never)]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
+/// sqrt(x^2 + y^2) without overflow.
+#[inline(never)]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -141,9 +141,15 @@ impl GearModel {
     fn excitations(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         let h = &c.helix;
+        // `iso6336` (c.iso) implies a varying stiffness: tested only on the branches that
+        // vary it, so that `given` keeps its branches as they were.
         if c.time_phase && (c.te || c.varying_k) {
             // One sin_cos for both helices.
             let sc = trig::sin_cos(c.w_h * t);
+            if c.iso {
+                let (s, co) = (Pair::splat(sc.0), Pair::splat(sc.1));
+                return self.contact_line_excitations(s, co, Pair::splat(c.w_h));
+            }
             let (k0, e0, de0) = self.excitation(0, sc, c.w_h);
             let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
             return ([k0, k1], [e0, e1], [de0, de1]);
@@ -151,17 +157,83 @@ impl GearModel {
         let (phase, dphase) = self.phases(t, y);
         if c.te {
             let (s, co) = trig::sin_cos2(phase);
+            if c.iso {
+                let (s, co) = (Pair::from_array(s), Pair::from_array(co));
+                return self.contact_line_excitations(s, co, Pair::from_array(dphase));
+            }
             let (k0, e0, de0) = self.excitation(0, (s[0], co[0]), dphase[0]);
             let (k1, e1, de1) = self.excitation(1, (s[1], co[1]), dphase[1]);
             ([k0, k1], [e0, e1], [de0, de1])
         } else if c.varying_k {
             let l = &self.lanes;
-            let s = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k).0;
-            let k = l.k_mn + l.k_ma * s;
+            let (s, co) = trig::sin_cos_pair(Pair::from_array(phase) + l.phi_k);
+            let k = if c.iso {
+                self.contact_line_stiffness(s, co)
+            } else {
+                l.k_mn + l.k_ma * s
+            };
             (k.to_array(), l.e_m.to_array(), [0.0; 2])
         } else {
             ([c.k_mn; 2], [h[0].e_m, h[1].e_m], [0.0; 2])
         }
+    }
+
+    /// `iso6336` (docs/model.md section 11) from sin and cos of the phase phi_i (`s`, `co`)
+    /// and its rate: k_i = K_mean L(phi_i + phi_k,i) / L_mean and the transmission error,
+    /// both by the addition theorems.
+    #[inline(always)]
+    fn contact_line_excitations(
+        &self,
+        s: Pair,
+        co: Pair,
+        dphi: Pair,
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let l = &self.lanes;
+        let sk = s * l.cos_k + co * l.sin_k;
+        let ck = co * l.cos_k - s * l.sin_k;
+        let k = self.contact_line_stiffness(sk, ck).to_array();
+        if self.coeffs.te {
+            let se = s * l.cos_e + co * l.sin_e;
+            let ce = co * l.cos_e - s * l.sin_e;
+            (
+                k,
+                (l.e_m + l.e_a * se).to_array(),
+                (l.e_a * ce * dphi).to_array(),
+            )
+        } else {
+            (k, l.e_m.to_array(), [0.0; 2])
+        }
+    }
+
+    /// K_mean (1 + sum_k a_k cos(k psi) + b_k sin(k psi)) from sin and cos of psi, both
+    /// helices, with no further trigonometry: cos(k psi) and sin(k psi) by the Chebyshev
+    /// recurrence x_(k+1) = 2 cos(psi) x_k - x_(k-1). Up to 8 harmonics (the default) the
+    /// recurrence is applied once, to the coefficients (`ContactLines::polynomials`), and
+    /// k = P(cos) + sin Q(cos) is two polynomials evaluated by Estrin's scheme: short in
+    /// latency, the right-hand side's chain of dependent evaluations runs through it.
+    /// Beyond, Clenshaw's form of the recurrence over the harmonics (`clenshaw`)
+    /// (docs/decisions.md, "ISO 6336 stiffness").
+    #[inline(always)]
+    pub(super) fn contact_line_stiffness(&self, s1: Pair, c1: Pair) -> Pair {
+        let l = &self.lanes;
+        if l.polynomial {
+            let (p, q) = (&l.p, &l.q);
+            let x2 = c1 * c1;
+            let x4 = x2 * x2;
+            let x8 = x4 * x4;
+            let pf0 = (p[0] + p[1] * c1) + (p[2] + p[3] * c1) * x2;
+            let pf1 = (p[4] + p[5] * c1) + (p[6] + p[7] * c1) * x2;
+            let qf0 = (q[0] + q[1] * c1) + (q[2] + q[3] * c1) * x2;
+            let qf1 = (q[4] + q[5] * c1) + (q[6] + q[7] * c1) * x2;
+            let big_p = (pf0 + pf1 * x4) + p[8] * x8;
+            let big_q = qf0 + qf1 * x4;
+            return big_p + s1 * big_q;
+        }
+        let (u1, u2, v1) = match l.pairs {
+            ..=8 => clenshaw::<8>(&l.series, c1),
+            _ => clenshaw::<16>(&l.series, c1),
+        };
+        l.k_mn + ((c1 * u1 - u2) + s1 * v1)
     }
 
     /// The deflections delta_i and their rates alone (what the thresholds' switching
@@ -246,4 +318,21 @@ impl GearModel {
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
         self.meshes(t, y, self.modes_of(t, y)).helix(i)
     }
+}
+
+/// Clenshaw's recurrence over the first `P` pairs of harmonics of `series` (see
+/// `contact_line_stiffness`): (u_1, u_2, v_1).
+#[inline(always)]
+fn clenshaw<const P: usize>(series: &[[(Pair, Pair); 2]], c1: Pair) -> (Pair, Pair, Pair) {
+    let two_c = c1 + c1;
+    let zero = Pair::splat(0.0);
+    let (mut u1, mut u2, mut v1, mut v2) = (zero, zero, zero, zero);
+    for h in series[..P].iter().rev() {
+        let u_hi = (h[1].0 - u2) + two_c * u1;
+        let v_hi = (h[1].1 - v2) + two_c * v1;
+        let u_lo = (h[0].0 - u1) + two_c * u_hi;
+        let v_lo = (h[0].1 - v1) + two_c * v_hi;
+        (u1, u2, v1, v2) = (u_lo, u_hi, v_lo, v_hi);
+    }
+    (u1, u2, v1)
 }

@@ -4,7 +4,9 @@
 //! bisection on the indicators) against the Co-Simulation interface at a tight tolerance.
 
 use crate::fmu_support::*;
-use double_helical_gear::model::{ContactMode, GearModel, Params, Torques, N_STATES};
+use double_helical_gear::model::{
+    ContactMode, GearModel, MeshStiffness, Params, Torques, N_STATES,
+};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceME, ModelExchange};
@@ -189,7 +191,7 @@ const SAMPLE: f64 = 1e-5;
 fn euler(
     import: &Fmi2Import,
     reals: &[(&str, f64)],
-    law: i32,
+    (law, stiffness): (i32, i32),
     t_end: f64,
 ) -> (Vec<[f64; 2]>, Vec<f64>) {
     let mut me: InstanceME = import.instantiate_me("euler", false, false).unwrap();
@@ -197,7 +199,8 @@ fn euler(
     for (name, value) in reals {
         me.set_real(&[vr(import, name)], &[*value]).unwrap();
     }
-    me.set_integer(&[vr(import, "contactLaw")], &[law]).unwrap();
+    let laws = [vr(import, "contactLaw"), vr(import, "meshStiffness")];
+    me.set_integer(&laws, &[law, stiffness]).unwrap();
     FmiInstance::exit_initialization_mode(&mut me).unwrap();
     let mut flags = EventFlags::default();
     event_iteration(&mut me, &mut flags);
@@ -297,7 +300,7 @@ fn event_iteration(me: &mut InstanceME, flags: &mut EventFlags) {
 fn co_simulation(
     import: &Fmi2Import,
     reals: &[(&str, f64)],
-    law: i32,
+    (law, stiffness): (i32, i32),
     t_end: f64,
 ) -> (Vec<[f64; 2]>, Vec<f64>) {
     let all: Vec<(&str, f64)> = reals
@@ -310,7 +313,8 @@ fn co_simulation(
     for (name, value) in &all {
         cs.set_real(&[vr(import, name)], &[*value]).unwrap();
     }
-    cs.set_integer(&[vr(import, "contactLaw")], &[law]).unwrap();
+    let laws = [vr(import, "contactLaw"), vr(import, "meshStiffness")];
+    cs.set_integer(&laws, &[law, stiffness]).unwrap();
     FmiInstance::exit_initialization_mode(&mut cs).unwrap();
     let forces = [vr(import, "mesh.left.F"), vr(import, "mesh.right.F")];
     let n = (t_end / SAMPLE).round() as usize;
@@ -331,6 +335,10 @@ fn co_simulation(
             1 => double_helical_gear::model::ContactLaw::Paper,
             2 => double_helical_gear::model::ContactLaw::KelvinVoigt,
             _ => double_helical_gear::model::ContactLaw::NoTension,
+        },
+        mesh_stiffness: match stiffness {
+            1 => MeshStiffness::Given,
+            _ => MeshStiffness::Iso6336,
         },
         ..Params::default()
     };
@@ -366,25 +374,36 @@ fn instants(times: &[f64]) -> Vec<f64> {
 
 #[test]
 fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
+    // kelvinVoigt and noTension with the paper's stiffness at 6700 rpm, kelvinVoigt with
+    // the stiffness from the geometry (meshStiffness = iso6336, docs/model.md section 11)
+    // at 7000 rpm, where its teeth lose contact.
+    let cases = [
+        ("kelvinVoigt", (2, 1), 6700.0),
+        ("noTension", (3, 1), 6700.0),
+        ("kelvinVoigt iso6336", (2, 2), 7000.0),
+    ];
     let import = import();
-    let speed = 6700.0 * PI / 30.0;
-    let reals = [("speed", speed)];
-    let f_st = GearModel::new(Params {
-        speed,
-        ..Params::default()
-    })
-    .unwrap()
-    .static_force(Torques::default());
+    let f_st = GearModel::new(Params::default())
+        .unwrap()
+        .static_force(Torques::default());
     let t_end = 1e-2;
     let mut failures = Vec::new();
-    for (name, law) in [("kelvinVoigt", 2), ("noTension", 3)] {
+    for (name, law, rpm) in cases {
+        let reals = [("speed", rpm * PI / 30.0)];
         let (me, me_events) = euler(&import, &reals, law, t_end);
         let me_events = instants(&me_events);
         let (cs, cs_events) = co_simulation(&import, &reals, law, t_end);
-        let worst = me
-            .iter()
-            .zip(&cs)
-            .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st)
+        // kelvinVoigt's force jumps at impact and separation, and the two runs' switching
+        // times agree to H (checked below): a sample within 2 H of a switch may lie on
+        // either side of the jump in either run, so it is not compared.
+        let near_switch = |k: usize| {
+            let t = (k + 1) as f64 * SAMPLE;
+            (me_events.iter().chain(&cs_events)).any(|e| (e - t).abs() < 2.0 * H)
+        };
+        let skipped = (0..me.len()).filter(|&k| near_switch(k)).count();
+        let worst = (me.iter().zip(&cs).enumerate())
+            .filter(|(k, _)| !near_switch(*k))
+            .map(|(_, (a, b))| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st)
             .fold(0.0, f64::max);
         let shifts: Vec<f64> = me_events
             .iter()
@@ -393,8 +412,9 @@ fn euler_importer_reproduces_co_simulation_forces_and_switching_times() {
             .collect();
         let worst_shift = shifts.iter().copied().fold(0.0, f64::max);
         println!(
-            "symplectic Euler h = {H:e} s vs CS rtol 1e-9, 6700 rpm {name}, {t_end} s: \
-             |dF| <= {worst:.2e} F_st, {} events (CS {}), |dt| <= {worst_shift:.2e} s",
+            "symplectic Euler h = {H:e} s vs CS rtol 1e-9, {rpm} rpm {name}, {t_end} s: \
+             |dF| <= {worst:.2e} F_st ({skipped} samples within 2 h of a switch not \
+             compared), {} events (CS {}), |dt| <= {worst_shift:.2e} s",
             me_events.len(),
             cs_events.len()
         );
