@@ -1,8 +1,8 @@
 //! The mean mesh stiffness of one helix by ISO 6336-1, method B (docs/model.md section
 //! 11, "Mean stiffness"), and the ISO main resonance speed.
 
-use crate::math;
 use super::involute::Involute;
+use crate::math;
 use crate::model::Params;
 use std::f64::consts::PI;
 

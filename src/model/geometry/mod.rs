@@ -6,8 +6,8 @@ pub mod contact_lines;
 pub mod involute;
 pub mod iso6336;
 
-use crate::math;
 use super::{MeshStiffness, Params};
+use crate::math;
 use contact_lines::ContactLines;
 use involute::Involute;
 use iso6336::IsoStiffness;
