@@ -51,10 +51,28 @@ impl Controller {
     /// (`crate::math`, libm) two `pow` cost 10% more instructions on the paper's case
     /// than glibc's, `exp` and two `ln` less than that (docs/decisions.md, "One math
     /// library on every platform").
+    ///
+    /// `ln_memo` holds the bits of the last error whose logarithm was taken, and that
+    /// logarithm: the previous accepted step's error is this step's `err_prev`, so its
+    /// logarithm is taken once, not twice (the same bits: the cache is keyed by the value).
     #[inline(always)]
-    pub fn accepted(&self, h: f64, err: f64, err_prev: &mut f64, after_reject: bool) -> f64 {
+    pub fn accepted(
+        &self,
+        h: f64,
+        err: f64,
+        err_prev: &mut f64,
+        ln_memo: &mut (u64, f64),
+        after_reject: bool,
+    ) -> f64 {
         let err = err.max(ERR_FLOOR);
-        let exponent = self.beta * math::ln(*err_prev) - self.alpha() * math::ln(err);
+        let ln_prev = if ln_memo.0 == err_prev.to_bits() {
+            ln_memo.1
+        } else {
+            math::ln(*err_prev)
+        };
+        let ln_err = math::ln(err);
+        *ln_memo = (err.to_bits(), ln_err);
+        let exponent = self.beta * ln_prev - self.alpha() * ln_err;
         let gain = self.safety * math::exp(exponent);
         let gain = gain.clamp(self.shrink_limit, self.grow_limit);
         *err_prev = err;

@@ -37,6 +37,7 @@ impl<const N: usize> Integrator<N> {
             f_valid: false,
             h: 0.0,
             err_prev: state.err_prev,
+            ln_memo: (u64::MAX, 0.0),
             event_signs: None,
             fired_here: 0,
             switches_here: 0,

@@ -25,6 +25,9 @@ pub struct Integrator<const N: usize> {
     pub(super) f_valid: bool,
     pub(super) h: f64,
     pub(super) err_prev: f64,
+    /// The bits of the last error the controller took the logarithm of, and that
+    /// logarithm: a cache (`Controller::accepted`), keyed by the value, so never stale.
+    pub(super) ln_memo: (u64, f64),
     pub(super) event_signs: Option<u32>,
     /// Events reported at the current time: their functions sit within round-off of
     /// zero here, and their signs over the next sliver of time are noise, not crossings.
@@ -317,9 +320,13 @@ impl<const N: usize> Integrator<N> {
             self.stats.steps += 1;
             self.switches_here = 0;
             if kind == StepKind::Natural {
-                self.h = self
-                    .controller
-                    .accepted(h, err, &mut self.err_prev, after_reject);
+                self.h = self.controller.accepted(
+                    h,
+                    err,
+                    &mut self.err_prev,
+                    &mut self.ln_memo,
+                    after_reject,
+                );
             }
             after_reject = false;
             if fired != 0 && self.t > defer_after && self.t >= t_end {
