@@ -223,11 +223,7 @@ pub fn structure(spec: &Spec) -> Structure {
         .map(|(i, _)| i)
         .collect();
     let states = model_exchange::states(spec);
-    let time = spec
-        .variable
-        .iter()
-        .position(|v| v.causality == Causality::Independent)
-        .expect("checked by Spec::read");
+    let time = model_exchange::time(spec);
     let named = |v: &crate::spec::Variable| -> Vec<usize> {
         v.depends_on
             .iter()

@@ -98,11 +98,7 @@ pub type Unknown = (usize, Vec<usize>);
 /// transmission error and the torque ramp take it).
 pub fn derivatives(spec: &Spec) -> Vec<Unknown> {
     let order = derivatives_in_order(spec);
-    let time = spec
-        .variable
-        .iter()
-        .position(|v| v.causality == crate::spec::Causality::Independent)
-        .expect("checked by Spec::read");
+    let time = time(spec);
     order
         .iter()
         .enumerate()
@@ -117,6 +113,14 @@ pub fn derivatives(spec: &Spec) -> Vec<Unknown> {
             (derivative, deps)
         })
         .collect()
+}
+
+/// Position of the independent variable, `time` (exactly one: `Spec::read`).
+pub fn time(spec: &Spec) -> usize {
+    spec.variable
+        .iter()
+        .position(|v| v.causality == crate::spec::Causality::Independent)
+        .expect("checked by Spec::read")
 }
 
 /// The continuous states (positions) in state order; none without Model Exchange.

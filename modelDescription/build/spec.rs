@@ -369,9 +369,8 @@ impl Spec {
             return Err("variables.toml: FMI 3.0 needs exactly one independent variable".into());
         }
         for v in &self.variable {
-            // An output names what it depends on directly at a given state (the inputs that
-            // feed through, and the time where the time enters explicitly); a calculated
-            // parameter names the inputs and parameters it is made of.
+            // An output names the inputs (and the time) it takes directly at a given state,
+            // a calculated parameter the inputs and parameters it is made of.
             let (allowed, what): (&[Causality], &str) = if v.causality == Causality::Output {
                 (
                     &[Causality::Input, Causality::Independent],

@@ -15,15 +15,14 @@ use fmi::traits::{FmiImport, FmiInstance};
 use fmi::EventFlags;
 use std::f64::consts::PI;
 
-const NX: usize = 24;
+pub(crate) const NX: usize = 24;
 const NI: usize = 6;
 
 /// One derivative's dependencies: state positions and input names.
-type Dependencies = (Vec<usize>, Vec<String>);
+pub(crate) type Dependencies = (Vec<usize>, Vec<String>);
 
-/// The 24 states of the description in state order (ModelStructure/Derivatives), and for
-/// each derivative its dependencies.
-fn structure(import: &Fmi2Import) -> (Vec<String>, Vec<Dependencies>) {
+/// The 24 states in state order (ModelStructure/Derivatives), each derivative's dependencies.
+pub(crate) fn structure(import: &Fmi2Import) -> (Vec<String>, Vec<Dependencies>) {
     let md = import.model_description();
     let vars = &md.model_variables.variables;
     let state_of = |index: u32| match &vars[index as usize - 1].elem {
@@ -145,41 +144,6 @@ fn derivative_dependencies_cover_the_right_hand_side() {
     }
     // In contact: 12 rates, and per acceleration its helix's 12 mesh states at least.
     assert!(found[0] >= 12 + 12 * 12, "only {found:?} dependencies seen");
-}
-
-/// The time enters the rates' derivatives (the mesh phase of `meshPhase = time`, the
-/// transmission error): every derivative that changes with the time alone declares it,
-/// and the 12 that change are exactly the rates.
-#[test]
-fn derivatives_that_take_the_time_declare_it() {
-    let import = import();
-    let (_, deps) = structure(&import);
-    let params = Params {
-        e_a_l: 5e-6,
-        e_a_r: 4e-6,
-        mesh_phase: double_helical_gear::model::MeshPhase::Time,
-        ..Params::default()
-    };
-    let model = GearModel::new(params).unwrap();
-    let torques = Torques::default();
-    let x = model.initial_state(torques).unwrap();
-    let rhs = |t: f64| {
-        let mut dx = [0.0; N_STATES];
-        model.rhs_in([ContactMode::Drive; 2], t, &x, torques, &mut dx);
-        dx
-    };
-    let (before, after) = (rhs(1e-4), rhs(1.37e-4));
-    let changed: Vec<usize> = (0..NX)
-        .filter(|&k| before[k].to_bits() != after[k].to_bits())
-        .collect();
-    let declared: Vec<usize> = (0..NX)
-        .filter(|&k| deps[k].1.iter().any(|n| n == "time"))
-        .collect();
-    assert_eq!(declared, (12..NX).collect::<Vec<_>>());
-    for k in &changed {
-        assert!(declared.contains(k), "der {k} changes with the time");
-    }
-    assert!(changed.len() >= 8, "only {changed:?} change with the time");
 }
 
 const H: f64 = 1e-8;
