@@ -14,7 +14,6 @@
 //! - `pair`: two f64 lanes as one SSE2 register, for the model's right-hand side (its
 //!   intrinsics are the `unsafe` kept out of [`model`]).
 
-mod avx;
 pub mod codec;
 #[cfg(feature = "drivetrain")]
 pub mod companions;

@@ -101,6 +101,13 @@ impl GearModel {
         self.meshes_in(t, y, &self.branches(modes))
     }
 
+    /// `meshes` out of line: for the paths that run at a start, a restart or a switch,
+    /// not in every stage (a copy of the mesh less in each of them).
+    #[inline(never)]
+    pub fn meshes_cold(&self, t: f64, y: &[f64; N_STATES], modes: ContactModes) -> Meshes {
+        self.meshes(t, y, modes)
+    }
+
     /// `meshes` with the modes' branches `b` (`branches`).
     #[inline(always)]
     pub(super) fn meshes_in(&self, t: f64, y: &[f64; N_STATES], b: &Branches) -> Meshes {

@@ -186,12 +186,12 @@ impl GearModel {
         let c = &self.coeffs;
         let no_tension = c.contact_law == ContactLaw::NoTension;
         let mode = |j: usize| {
-            let delta = self.meshes(t, y, [ContactMode::Separated; 2]).delta[j];
+            let delta = self.meshes_cold(t, y, [ContactMode::Separated; 2]).delta[j];
             match contact_state(delta, c.b_n) {
                 0 => ContactMode::Separated,
                 side => {
                     let branch = ContactMode::in_contact(side, false);
-                    let kv = self.meshes(t, y, [branch; 2]).kelvin_voigt[j];
+                    let kv = self.meshes_cold(t, y, [branch; 2]).kelvin_voigt[j];
                     ContactMode::in_contact(side, no_tension && kv * f64::from(side) < 0.0)
                 }
             }
@@ -283,7 +283,7 @@ impl GearModel {
         } else if side != mode.side() {
             // A new contact: it pushes when its Kelvin-Voigt force does.
             let entering = ContactMode::in_contact(side, false);
-            let kv = self.meshes(t, y, [entering; 2]).kelvin_voigt[i];
+            let kv = self.meshes_cold(t, y, [entering; 2]).kelvin_voigt[i];
             let push = kv * f64::from(side);
             push.is_nan() || push <= 0.0
         } else if bit(SWITCH_PUSH) {

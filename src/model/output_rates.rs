@@ -42,7 +42,7 @@ impl GearSystem<'_> {
             }
             z
         };
-        let along = |s: f64| -> Meshes { model.meshes(t + s, &tangent(s), modes) };
+        let along = |s: f64| -> Meshes { model.meshes_cold(t + s, &tangent(s), modes) };
         let (ahead, behind) = (along(h), along(-h));
         // The friction (docs/model.md section 12) moves with the forces and the lines.
         let friction = |s: f64| model.mesh_powers(modes, spur, t + s, &tangent(s), torques);

@@ -126,13 +126,17 @@ impl<'a, const E: usize, const F: bool> GearSystem<'a, E, F> {
 
 impl<const E: usize, const F: bool> OdeSystem<N_STATES> for GearSystem<'_, E, F> {
     const N_EVENTS: usize = E;
+    /// With friction the right-hand side is inlined once, into the stages' loop
+    /// (docs/decisions.md, "Friction").
+    const STAGES_IN_A_LOOP: bool = F;
 
     /// Inlined into the integrator's stages, so that its AVX variant covers it too.
     #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
         let torques = self.torques_at(t);
         let loss = if F {
-            self.model.friction_rhs(&self.branches, t, y, torques, dydt)
+            self.model
+                .rhs_with::<true>(&self.branches, t, y, torques, dydt)
         } else {
             self.model
                 .rhs_with::<false>(&self.branches, t, y, torques, dydt)
@@ -200,17 +204,16 @@ impl<const E: usize, const F: bool> OdeSystem<N_STATES> for GearSystem<'_, E, F>
         y_end: &[f64; N_STATES],
         state_at: &dyn Fn(f64) -> [f64; N_STATES],
     ) {
-        let (model, branches, inputs) = (self.model, self.branches, self.inputs);
-        let power = |t: f64| model.power_pair(&branches, t, &state_at(t), inputs.at(t).motor);
+        let (model, branches, inputs) = (self.model, &self.branches, &self.inputs);
         let start = match self.last_power {
             Some((t, p)) if t == a => p,
-            _ => power(a),
+            _ => model.power_pair(branches, a, &state_at(a), inputs.at(a).motor),
         };
         let (t_rhs, key, loss) = self.last_rhs.get();
         let end = if t_rhs == b && key == y_end[N_DOF] {
             (loss, model.input_power(y_end, inputs.at(b).motor))
         } else {
-            model.power_pair(&branches, b, y_end, inputs.at(b).motor)
+            model.power_pair(branches, b, y_end, inputs.at(b).motor)
         };
         self.last_power = Some((b, end));
         let w = trapezoid(a, b, start, end);

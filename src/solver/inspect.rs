@@ -160,12 +160,11 @@ impl<const N: usize> Integrator<N> {
         let end = self.t.min(defer_after);
         if end > t0 {
             let step = self.step_data(t0, h, &self.y_old, &self.f_old, &self.y, &self.f);
-            let y_end = if end == self.t {
-                self.y
+            if end == self.t {
+                sys.observe(t0, end, &self.y, &|t| step.eval(t));
             } else {
-                step.eval(end)
-            };
-            sys.observe(t0, end, &y_end, &|t| step.eval(t));
+                sys.observe(t0, end, &step.eval(end), &|t| step.eval(t));
+            }
         }
     }
 

@@ -36,6 +36,10 @@ pub use state::{SolverState, Stats};
 pub trait OdeSystem<const N: usize> {
     /// Number of event functions (at most `MAX_EVENTS`).
     const N_EVENTS: usize;
+    /// The integrator calls `rhs` from one site in a loop over its stages rather than
+    /// from one site per stage: for a system whose rhs is too large to inline six times
+    /// (the same bits either way).
+    const STAGES_IN_A_LOOP: bool = false;
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
     /// Event functions; the integrator locates the times where one changes sign.
     fn events(&self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}

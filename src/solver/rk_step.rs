@@ -20,36 +20,41 @@ impl<const N: usize> Integrator<N> {
     /// Inlined, with the system's rhs, into each instruction-set variant of `advance_to`.
     #[inline(always)]
     pub(super) fn try_step<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) -> f64 {
-        let (t, y, k1) = (self.t, &self.y, &self.f);
-        let mut tmp = [0.0; N];
-        let [k2, k3, k4, k5, k6] = &mut self.k;
-        for i in 0..N {
-            tmp[i] = y[i] + h * A21 * k1[i];
+        if S::STAGES_IN_A_LOOP {
+            self.stages_in_a_loop(sys, h, t1);
+        } else {
+            let (t, y, k1) = (self.t, &self.y, &self.f);
+            let mut tmp = [0.0; N];
+            let [k2, k3, k4, k5, k6] = &mut self.k;
+            for i in 0..N {
+                tmp[i] = y[i] + h * A21 * k1[i];
+            }
+            stage(sys, t + C2 * h, &tmp, k2);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
+            stage(sys, t + C3 * h, &tmp, k3);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            stage(sys, t + C4 * h, &tmp, k4);
+            for i in 0..N {
+                tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            stage(sys, t + C5 * h, &tmp, k5);
+            for i in 0..N {
+                tmp[i] = y[i]
+                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            stage(sys, t1, &tmp, k6);
+            for i in 0..N {
+                self.y_new[i] = y[i]
+                    + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            stage(sys, t1, &self.y_new, &mut self.f_new);
         }
-        stage(sys, t + C2 * h, &tmp, k2);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
-        stage(sys, t + C3 * h, &tmp, k3);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
-        stage(sys, t + C4 * h, &tmp, k4);
-        for i in 0..N {
-            tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
-        stage(sys, t + C5 * h, &tmp, k5);
-        for i in 0..N {
-            tmp[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
-        stage(sys, t1, &tmp, k6);
-        for i in 0..N {
-            self.y_new[i] =
-                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        stage(sys, t1, &self.y_new, &mut self.f_new);
         self.stats.rhs_evals += 6;
+        let (k1, [_, k3, k4, k5, k6]) = (&self.f, &self.k);
         // The scaled errors first, in a loop of its own that the compiler vectorises;
         // then four partial sums of their squares: a single running sum is a chain of
         // dependent additions that the compiler may not reorder. Written as one loop with
@@ -73,6 +78,74 @@ impl<const N: usize> Integrator<N> {
             partial[0] += e * e;
         }
         ((partial[0] + partial[1] + (partial[2] + partial[3])) / N as f64).sqrt()
+    }
+
+    /// The same stages from one site in a loop, so that a large rhs is inlined once
+    /// (`OdeSystem::STAGES_IN_A_LOOP`): each stage's sum is `stages_unrolled`'s, the
+    /// same bits.
+    #[inline(always)]
+    fn stages_in_a_loop<S: OdeSystem<N>>(&mut self, sys: &S, h: f64, t1: f64) {
+        let t = self.t;
+        let mut tmp = [0.0; N];
+        for s in 0..6 {
+            let (y, k1) = (&self.y, &self.f);
+            let [k2, k3, k4, k5, k6] = &self.k;
+            let node = match s {
+                0 => {
+                    for i in 0..N {
+                        tmp[i] = y[i] + h * A21 * k1[i];
+                    }
+                    t + C2 * h
+                }
+                1 => {
+                    for i in 0..N {
+                        tmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+                    }
+                    t + C3 * h
+                }
+                2 => {
+                    for i in 0..N {
+                        tmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+                    }
+                    t + C4 * h
+                }
+                3 => {
+                    for i in 0..N {
+                        tmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+                    }
+                    t + C5 * h
+                }
+                4 => {
+                    for i in 0..N {
+                        tmp[i] = y[i]
+                            + h * (A61 * k1[i]
+                                + A62 * k2[i]
+                                + A63 * k3[i]
+                                + A64 * k4[i]
+                                + A65 * k5[i]);
+                    }
+                    t1
+                }
+                _ => {
+                    for i in 0..N {
+                        tmp[i] = y[i]
+                            + h * (A71 * k1[i]
+                                + A73 * k3[i]
+                                + A74 * k4[i]
+                                + A75 * k5[i]
+                                + A76 * k6[i]);
+                    }
+                    self.y_new = tmp;
+                    t1
+                }
+            };
+            let out = if s < 5 {
+                &mut self.k[s]
+            } else {
+                &mut self.f_new
+            };
+            stage(sys, node, &tmp, out);
+        }
     }
 
     /// Hairer & Wanner's starting step: an explicit Euler guess refined by the second

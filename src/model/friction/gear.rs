@@ -117,20 +117,18 @@ impl GearModel {
         self.friction.spur_coordinates(sigma[i], w_p[i], w_g[i])
     }
 
-    crate::avx::avx_method! {
-        /// `rhs_with` with friction, out of line: the system with friction calls it from
-        /// each stage rather than inlining it into each, which keeps its copy of the
-        /// integrator small (docs/decisions.md, "Friction"); AVX code where the CPU has
-        /// it, as the integrator's own copy is (`crate::avx`).
-        pub(in crate::model) fn friction_rhs, friction_rhs_avx(
-            &self,
-            b: &Branches,
-            t: f64,
-            y: &[f64; N_STATES],
-            torques: Pair,
-            dy: &mut [f64; N_STATES]
-        ) -> f64 {
-            self.rhs_with::<true>(b, t, y, torques, dy)
-        }
+    /// `rhs_with` with friction, out of line: for the right-hand side outside the
+    /// integrator (Model Exchange, the outputs), whose own stages inline it once
+    /// (`GearSystem`, docs/decisions.md, "Friction").
+    #[inline(never)]
+    pub(in crate::model) fn friction_rhs(
+        &self,
+        b: &Branches,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Pair,
+        dy: &mut [f64; N_STATES],
+    ) -> f64 {
+        self.rhs_with::<true>(b, t, y, torques, dy)
     }
 }

@@ -33,6 +33,7 @@ impl Friction {
         }
     }
 
+    #[cold]
     #[inline(never)]
     fn helical_any(&self, sigma: [f64; 2], mu_f: Pair, w_p: Pair, w_g: Pair) -> Frictions {
         self.helical::<0>(sigma, mu_f, w_p, w_g)
@@ -95,6 +96,7 @@ impl Friction {
 
     /// The sums of `helical` along x, for a V that does not grow along the path (the
     /// wheels turning against each other: never in a gear's operation), out of line.
+    #[cold]
     #[inline(never)]
     fn sums_in_x(
         &self,
@@ -126,6 +128,7 @@ impl Friction {
     /// Spur lines, each a point of the path carrying F / n over the n lines in contact,
     /// on the sides held in `held` (`SpurLines`). Out of line: a spur gear's system calls
     /// its right-hand side anyway.
+    #[cold]
     #[inline(never)]
     pub(super) fn spur_frictions(
         &self,

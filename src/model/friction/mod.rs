@@ -128,14 +128,18 @@ impl Friction {
         match self.law {
             FrictionLaw::None => Pair::splat(0.0),
             FrictionLaw::Constant => Pair::splat(self.mu),
-            FrictionLaw::Iso14179 => {
-                let v = (w_p * Pair::splat(self.rho_pc) + w_g * Pair::splat(self.rho_gc))
-                    .max(Pair::splat(ISO_SLOWEST_SUM_VELOCITY));
-                let ratio = (force.abs() / v).to_array();
-                let k = self.iso_factor;
-                Pair::new(k * math::powf(ratio[0], 0.2), k * math::powf(ratio[1], 0.2))
-            }
+            FrictionLaw::Iso14179 => self.iso_coefficients(force, w_p, w_g),
         }
+    }
+
+    /// ISO/TR 14179-2's coefficient of each helix, out of line: two `powf` of their own.
+    #[inline(never)]
+    fn iso_coefficients(&self, force: Pair, w_p: Pair, w_g: Pair) -> Pair {
+        let v = (w_p * Pair::splat(self.rho_pc) + w_g * Pair::splat(self.rho_gc))
+            .max(Pair::splat(ISO_SLOWEST_SUM_VELOCITY));
+        let ratio = (force.abs() / v).to_array();
+        let k = self.iso_factor;
+        Pair::new(k * math::powf(ratio[0], 0.2), k * math::powf(ratio[1], 0.2))
     }
 
     /// Both helices' friction at line coordinates `sigma` (the phases phi_i + phi_k,i over
