@@ -54,14 +54,15 @@ impl GearModel {
         if self.coeffs.friction {
             self.friction_rhs(&b, t, y, torques, dy);
         } else {
-            self.rhs_with::<false>(&b, t, y, torques, dy);
+            self.rhs_with::<false, false>(&b, t, y, torques, dy);
         }
     }
 
     /// `rhs_in` with the modes' branches `b` (`branches`) and the torques as a pair
-    /// (motor, load); `FRICTION`: the model has a friction law (then `coeffs.friction`).
+    /// (motor, load); `FRICTION`: the model has a friction law (then `coeffs.friction`);
+    /// `ROLLING`: its common path (`rolls_forward`).
     #[inline(always)]
-    pub(in crate::model) fn rhs_with<const FRICTION: bool>(
+    pub(in crate::model) fn rhs_with<const FRICTION: bool, const ROLLING: bool>(
         &self,
         b: &Branches,
         t: f64,
@@ -78,7 +79,11 @@ impl GearModel {
         let (mut tp, mut tg) = (per_torque.splat_low(), per_torque.splat_high());
         let mut loss = 0.0;
         if FRICTION {
-            let fr = self.frictions_in(t, y, f, b);
+            let fr = if ROLLING {
+                self.rolling_frictions(t, y, f)
+            } else {
+                self.frictions_in(t, y, f, b)
+            };
             tp = tp + fr.pinion_torque * Pair::splat(c.inv_jp);
             tg = tg + fr.gear_torque * Pair::splat(c.inv_jg);
             let [l0, l1] = fr.loss.to_array();

@@ -113,6 +113,19 @@ impl<'a, const E: usize, const F: bool> GearSystem<'a, E, F> {
         start + rate * Pair::splat(t - r.t0)
     }
 
+    /// The right-hand side with friction off its common path, out of line.
+    #[cold]
+    #[inline(never)]
+    fn friction_rhs_apart(
+        &self,
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Pair,
+        dydt: &mut [f64; N_STATES],
+    ) -> f64 {
+        self.model.friction_rhs(&self.branches, t, y, torques, dydt)
+    }
+
     /// The contact modes the system is in.
     pub fn modes(&self) -> ContactModes {
         self.modes
@@ -135,11 +148,15 @@ impl<const E: usize, const F: bool> OdeSystem<N_STATES> for GearSystem<'_, E, F>
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
         let torques = self.torques_at(t);
         let loss = if F {
-            self.model
-                .rhs_with::<true>(&self.branches, t, y, torques, dydt)
+            if self.model.rolls_forward(y) {
+                self.model
+                    .rhs_with::<true, true>(&self.branches, t, y, torques, dydt)
+            } else {
+                self.friction_rhs_apart(t, y, torques, dydt)
+            }
         } else {
             self.model
-                .rhs_with::<false>(&self.branches, t, y, torques, dydt)
+                .rhs_with::<false, false>(&self.branches, t, y, torques, dydt)
         };
         if F {
             // Kept for `observe`: the last evaluation of an accepted step is at its end.

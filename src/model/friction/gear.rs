@@ -25,6 +25,29 @@ impl GearModel {
         self.friction.frictions(sigma, force, w_p, w_g, &b.spur)
     }
 
+    /// The friction takes its common path in state `y` (`Friction::common`, the wheels
+    /// rolling forward in both helices): the integrator's stages inline that path and
+    /// call the others out of line (docs/decisions.md, "Friction").
+    #[inline(always)]
+    pub(in crate::model) fn rolls_forward(&self, y: &[f64; N_STATES]) -> bool {
+        let (w_p, w_g) = wheel_speeds(y);
+        let [s0, s1] = (w_p + w_g).to_array();
+        self.friction.common && s0 > 0.0 && s1 > 0.0
+    }
+
+    /// `frictions_in` on the common path (`rolls_forward`).
+    #[inline(always)]
+    pub(in crate::model) fn rolling_frictions(
+        &self,
+        t: f64,
+        y: &[f64; N_STATES],
+        force: Pair,
+    ) -> Frictions {
+        let (w_p, w_g) = wheel_speeds(y);
+        let sigma = self.line_coordinates(t, y);
+        self.friction.rolling_frictions(sigma, force, w_p, w_g)
+    }
+
     /// The contact lines' coordinates sigma_i = (phi_i + phi_k,i) / (2 pi): line j of
     /// helix i enters its path of contact at sigma_i = j (docs/model.md section 12).
     #[inline(always)]
@@ -129,6 +152,6 @@ impl GearModel {
         torques: Pair,
         dy: &mut [f64; N_STATES],
     ) -> f64 {
-        self.rhs_with::<true>(b, t, y, torques, dy)
+        self.rhs_with::<true, false>(b, t, y, torques, dy)
     }
 }

@@ -27,7 +27,7 @@ impl Friction {
         // nothing; more, out of line, so that the integrator's copy of the stages stays
         // small (docs/decisions.md, "Friction").
         if self.lines <= 3 {
-            self.helical::<3>(sigma, mu_f, w_p, w_g)
+            self.helical::<3, false>(sigma, mu_f, w_p, w_g)
         } else {
             self.helical_any(sigma, mu_f, w_p, w_g)
         }
@@ -36,12 +36,28 @@ impl Friction {
     #[cold]
     #[inline(never)]
     fn helical_any(&self, sigma: [f64; 2], mu_f: Pair, w_p: Pair, w_g: Pair) -> Frictions {
-        self.helical::<0>(sigma, mu_f, w_p, w_g)
+        self.helical::<0, false>(sigma, mu_f, w_p, w_g)
     }
 
-    /// `helical_frictions` over `LINES` lines (0: `lines`).
+    /// The friction of `helical_frictions` on its common path (`Friction::rolling`): a
+    /// helical gear of at most three lines, rolling forward (w_p + w_g > 0 in both
+    /// helices, checked by the caller), with no branch: the same operations, the same
+    /// bits.
     #[inline(always)]
-    fn helical<const LINES: usize>(
+    pub(super) fn rolling_helical(
+        &self,
+        sigma: [f64; 2],
+        mu_f: Pair,
+        w_p: Pair,
+        w_g: Pair,
+    ) -> Frictions {
+        self.helical::<3, true>(sigma, mu_f, w_p, w_g)
+    }
+
+    /// `helical_frictions` over `LINES` lines (0: `lines`); `ROLLING`: V is known to grow
+    /// along the path.
+    #[inline(always)]
+    fn helical<const LINES: usize, const ROLLING: bool>(
         &self,
         sigma: [f64; 2],
         mu_f: Pair,
@@ -57,7 +73,7 @@ impl Friction {
         let at_start = sum * Pair::splat(self.start) - w_g * tangents;
         let [s0, s1] = sum.to_array();
         let (mut length_s, mut a, mut b) = (zero, zero, zero);
-        if s0 > 0.0 && s1 > 0.0 {
+        if ROLLING || (s0 > 0.0 && s1 > 0.0) {
             // V grows along the path: the lines' ends clamped in V directly, and the
             // lines' extent along the path times S is the sum of V_hi - V_lo.
             let (v_end, step) = (sum * path + at_start, sum * p);

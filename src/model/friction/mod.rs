@@ -81,6 +81,10 @@ pub struct Friction {
     pub lines: usize,
     /// `iso14179`: mu = iso_factor (|F| / v_sum)^0.2, v_sum = w_p rho_pC + w_g rho_gC.
     pub iso_factor: f64,
+    /// The common case, taken without a branch where the wheels roll forward
+    /// (`GearModel::rolls_forward`): the `constant` law on a helical gear of at most
+    /// three lines.
+    pub common: bool,
     pub rho_pc: f64,
     pub rho_gc: f64,
 }
@@ -101,7 +105,10 @@ impl Friction {
             * math::powf(p.oil_viscosity * 1e3, -0.05)
             * math::powf(p.roughness * 1e6, 0.25)
             * math::powf(math::cos(g.beta_b) / (g.b * 1e3) / (rho_red * 1e3), 0.2);
+        let spur = spread <= 1e-9 * g.p_bt;
+        let lines = ((g.g_alpha + spread) / g.p_bt).ceil() as usize;
         Friction {
+            common: p.friction_law == FrictionLaw::Constant && !spur && lines <= 3,
             law: p.friction_law,
             mu: p.mu,
             p_bt: g.p_bt,
@@ -110,8 +117,8 @@ impl Friction {
             start: g.flank_start[0],
             tangents,
             eps_alpha: g.eps_alpha,
-            spur: spread <= 1e-9 * g.p_bt,
-            lines: ((g.g_alpha + spread) / g.p_bt).ceil() as usize,
+            spur,
+            lines,
             iso_factor,
             rho_pc,
             rho_gc,
@@ -164,6 +171,19 @@ impl Friction {
         } else {
             self.helical_frictions(sigma, mu_f, w_p, w_g)
         }
+    }
+
+    /// `frictions` on the common path (`common`, the wheels rolling forward).
+    #[inline(always)]
+    pub fn rolling_frictions(
+        &self,
+        sigma: [f64; 2],
+        force: Pair,
+        w_p: Pair,
+        w_g: Pair,
+    ) -> Frictions {
+        let mu_f = Pair::splat(self.mu) * force.abs();
+        self.rolling_helical(sigma, mu_f, w_p, w_g)
     }
 
     /// Refuses a negative or non-finite coefficient, viscosity, roughness or lubricant
