@@ -24,6 +24,7 @@ pub mod fmi2;
 pub mod fmi3;
 mod math;
 pub mod model;
+pub mod orbits;
 mod pair;
 pub mod resource_uri;
 pub mod simulation;

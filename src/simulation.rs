@@ -8,6 +8,7 @@ use crate::model::{
 use crate::solver::{Integrator, Settings};
 
 mod continuation;
+mod from_state;
 mod options;
 mod saved;
 

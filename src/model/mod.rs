@@ -7,6 +7,7 @@ mod equilibrium;
 mod gear;
 mod gear_data;
 mod geometry;
+mod jacobian;
 mod lanes;
 pub mod mesh;
 mod modes;
@@ -20,6 +21,7 @@ pub mod trig;
 pub use energy::Energy;
 pub use gear::{GearModel, TorqueRamp};
 pub use geometry::{contact_lines, involute, iso6336, Geometry};
+pub use jacobian::StateMatrix;
 pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
 pub use params::{

@@ -1,0 +1,175 @@
+//! The derivatives the periodic orbits need (docs/orbits.md): the Jacobian of the
+//! right-hand side in a contact mode held fixed, and the gradient and time derivative of
+//! each switching function. Under `meshPhase = time` the right-hand side of a mode is
+//! affine in the state (the stiffness, the damping and the transmission error depend on
+//! time only), so its Jacobian is exact, depends on the time alone and is written out
+//! term by term from the coefficients the right-hand side itself uses.
+
+use super::mesh::{SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE, SWITCH_PUSH};
+use super::{ContactLaw, ContactModes, GearModel, GEAR, N_DOF, N_STATES, PINION};
+use crate::math;
+
+/// A 24 x 24 matrix, row-major: `j[r][c]` = d(dy_r) / d(y_c).
+pub type StateMatrix = [[f64; N_STATES]; N_STATES];
+
+impl GearModel {
+    /// Whether the Jacobian and the switching gradients below are exact: the `time`
+    /// mesh phase (under `angle` the stiffness depends on the pinion's angle, whose
+    /// derivatives are not written out here).
+    pub fn has_affine_modes(&self) -> bool {
+        self.coeffs.time_phase
+    }
+
+    /// The gradient of the deflection delta_i (helix `i`) with respect to the 12
+    /// coordinates (docs/model.md section 3); the same vector maps the velocities to the
+    /// deflection rate.
+    pub fn deflection_gradient(&self, i: usize) -> [f64; N_DOF] {
+        let c = &self.coeffs;
+        let mut g = [0.0; N_DOF];
+        let (p, q) = (PINION[i], GEAR[i]);
+        g[p] = c.cos_b;
+        g[p + 1] = c.helix[i].ssb;
+        g[p + 2] = c.cos_b * c.rb;
+        g[q] = -c.cos_b;
+        g[q + 1] = -c.helix[i].ssb;
+        g[q + 2] = -c.cos_b * c.rb_g;
+        g
+    }
+
+    /// The Jacobian of `rhs_in(modes, t, .)` with respect to the state, exact under the
+    /// `time` mesh phase (`has_affine_modes`), where it does not depend on `y` (`y`
+    /// is only passed to the mesh law, which reads the stiffness and damping at `t`).
+    pub fn jacobian_in(&self, modes: ContactModes, t: f64, y: &[f64; N_STATES]) -> StateMatrix {
+        let c = &self.coeffs;
+        let b = self.branches(modes);
+        let m = self.meshes_in(t, y, &b);
+        let v = N_DOF;
+        let mut j = [[0.0; N_STATES]; N_STATES];
+        for (k, row) in j.iter_mut().take(N_DOF).enumerate() {
+            row[v + k] = 1.0;
+        }
+        // dF_i = active (k spring grad delta . dq + c grad delta . dv).
+        for i in 0..2 {
+            let grad = self.deflection_gradient(i);
+            let (dq, dv) = (b.active[i] * b.spring[i] * m.k[i], b.active[i] * m.c[i]);
+            let h = &c.helix[i];
+            for (row, a) in [
+                (PINION[i], c.a_py),
+                (PINION[i] + 1, h.a_pz),
+                (PINION[i] + 2, c.a_pth),
+                (GEAR[i], c.a_gy),
+                (GEAR[i] + 1, h.a_gz),
+                (GEAR[i] + 2, c.a_gth),
+            ] {
+                for (col, g) in grad.iter().enumerate() {
+                    j[v + row][col] += a * dq * g;
+                    j[v + row][v + col] += a * dv * g;
+                }
+            }
+        }
+        // Supports and couplings of each body, half i against its partner 1 - i.
+        for (base, [ky, cy, kz, cz, klr, clr, kt]) in [
+            (PINION, [c.kpy, c.cpy, c.kpz, c.cpz, c.kplr, c.cplr, c.kpt]),
+            (GEAR, [c.kgy, c.cgy, c.kgz, c.cgz, c.kglr, c.cglr, c.kgt]),
+        ] {
+            for i in 0..2 {
+                let (s, o) = (base[i], base[1 - i]);
+                j[v + s][s] -= ky;
+                j[v + s][v + s] -= cy;
+                j[v + s + 1][s + 1] -= klr + kz;
+                j[v + s + 1][o + 1] += klr;
+                j[v + s + 1][v + s + 1] -= clr + cz;
+                j[v + s + 1][v + o + 1] += clr;
+                j[v + s + 2][s + 2] -= kt;
+                j[v + s + 2][o + 2] += kt;
+            }
+        }
+        if c.torsional_only {
+            for b in [PINION[0], PINION[1], GEAR[0], GEAR[1]] {
+                for r in [b, b + 1, v + b, v + b + 1] {
+                    j[r] = [0.0; N_STATES];
+                }
+            }
+        }
+        j
+    }
+
+    /// The gradient with respect to the state of switching function `index`
+    /// (`switching_functions`) in `modes` at (`t`, `y`), and its partial derivative in
+    /// time, exact under the `time` mesh phase: for the thresholds delta_i -+ b_n,
+    /// (grad delta_i, 0) and -de_i/dt; for `noTension`'s contact force F_kv,i =
+    /// k_i f_i + c_i delta_i', k_i grad delta_i on the coordinates, c_i grad delta_i on
+    /// the velocities and dk_i/dt f_i - k_i de_i/dt + dc_i/dt delta_i' - c_i d2e_i/dt2.
+    /// A function that is constant (1) has a zero gradient.
+    pub fn switching_gradient(
+        &self,
+        modes: ContactModes,
+        index: usize,
+        t: f64,
+        y: &[f64; N_STATES],
+    ) -> ([f64; N_STATES], f64) {
+        let c = &self.coeffs;
+        let (i, kind) = (index / SWITCHES_PER_HELIX, index % SWITCHES_PER_HELIX);
+        let grad = self.deflection_gradient(i);
+        let m = self.meshes(t, y, modes);
+        // The rate without the transmission error's part: de_i/dt is the difference.
+        let rigid_rate: f64 = (0..N_DOF).map(|k| grad[k] * y[N_DOF + k]).sum();
+        let de = rigid_rate - m.rate[i];
+        let mut g = [0.0; N_STATES];
+        match kind {
+            SWITCH_DRIVE | SWITCH_BACK => {
+                g[..N_DOF].copy_from_slice(&grad);
+                (g, -de)
+            }
+            SWITCH_PUSH
+                if c.contact_law == ContactLaw::NoTension
+                    && modes[i] != super::ContactMode::Separated =>
+            {
+                let b = self.branches(modes);
+                for k in 0..N_DOF {
+                    g[k] = b.spring[i] * m.k[i] * grad[k];
+                    g[N_DOF + k] = m.c[i] * grad[k];
+                }
+                let h = &c.helix[i];
+                let phase = c.w_h * t;
+                let dk = self.stiffness_rate(i, t);
+                // c = sqrt(cm k): dc/dt = cm dk / (2 c); constant without variation.
+                let dc = if c.varying_k {
+                    c.cm * dk / (2.0 * m.c[i])
+                } else {
+                    0.0
+                };
+                let (sp, cp) = math::sin_cos(phase);
+                let d2e = -h.e_a * c.w_h * c.w_h * (sp * h.cos_e + cp * h.sin_e);
+                let dt = dk * m.f[i] - b.spring[i] * m.k[i] * de + dc * m.rate[i] - m.c[i] * d2e;
+                (g, dt)
+            }
+            _ => (g, 0.0),
+        }
+    }
+
+    /// dk_i/dt under the `time` mesh phase: K_ma w_h cos(w_h t + phi_k,i) under `given`,
+    /// the derivative of the contact-line series under `iso6336` (docs/model.md
+    /// section 11), one sin_cos per harmonic (not the hot path).
+    fn stiffness_rate(&self, i: usize, t: f64) -> f64 {
+        let c = &self.coeffs;
+        if !c.varying_k {
+            return 0.0;
+        }
+        let psi = c.w_h * t + c.helix[i].phi_k;
+        if !c.iso {
+            return c.k_ma * c.w_h * math::cos(psi);
+        }
+        let l = &self.lanes;
+        let mut rate = 0.0;
+        for (j, pair) in l.series[..l.pairs].iter().enumerate() {
+            for (h, (a, b)) in pair.iter().enumerate() {
+                let n = (2 * j + h + 1) as f64;
+                let (a, b) = (a.to_array()[i], b.to_array()[i]);
+                let (s, co) = math::sin_cos(n * psi);
+                rate += n * (b * co - a * s);
+            }
+        }
+        rate * c.w_h
+    }
+}
