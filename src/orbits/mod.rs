@@ -10,10 +10,14 @@
 
 mod flow;
 mod saltation;
+mod shooting;
 mod variational;
+mod vibration;
 
 pub use flow::{flow, Flow, Segment};
 pub use saltation::{Matrix, Switch, Vector};
+pub use shooting::{Orbit, Shooting};
+pub use vibration::VibrationCoordinates;
 
 /// Why an orbit computation could not go on.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,4 +3,5 @@
 
 mod orbits_jacobian;
 mod orbits_monodromy;
+mod orbits_shooting;
 mod support;

@@ -4,23 +4,27 @@
 
 use crate::support::*;
 use double_helical_gear::model::{ContactLaw, GearModel, Torques, N_STATES};
-use double_helical_gear::orbits::{flow, Flow, Matrix};
+use double_helical_gear::orbits::{flow, Flow, Matrix, Shooting};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 
-/// The flow over one mesh period from a settled state at `rpm` under `law`, with the
-/// model it was computed for and the start.
+/// The flow over one mesh period along the period-1 orbit at `rpm` under `law` (shot
+/// from a settled state), with the model it was computed for and the orbit's start.
 fn one_period(rpm: f64, law: ContactLaw, rtol: f64) -> (GearModel, f64, [f64; N_STATES], Flow) {
     let p = paper(rpm, law);
     let torques = Torques::default();
-    let (t, y) = settled(&p, torques, 200);
+    let (_, guess) = settled(&p, torques, 200);
     let model = GearModel::loaded(p, Some(torques.motor)).unwrap();
+    let orbit = Shooting::new(&model, torques)
+        .unwrap()
+        .solve(&guess, 1)
+        .unwrap();
     let period = 2.0 * std::f64::consts::PI / model.geometry().w_h;
-    let f = flow(&model, torques, t, &y, t + period, rtol).unwrap();
-    (model, t, y, f)
+    let f = flow(&model, torques, 0.0, &orbit.start, period, rtol).unwrap();
+    (model, 0.0, orbit.start, f)
 }
 
-/// det(monodromy) = exp(int tr J dt) prod det S_k over one mesh period with contact
-/// loss, for every contact law, at rtol 1e-12 (measured about 8e-11; the residual
+/// det(monodromy) = exp(int tr J dt) prod det S_k over one mesh period of a period-1
+/// orbit with contact loss, for every contact law, at rtol 1e-12 (measured about 8e-11; the residual
 /// falls with rtol: 8e-9 at 1e-10). `noTension`'s releases have det S != 1 (the
 /// Kelvin-Voigt force's rate changes with the field), the thresholds det S = 1.
 #[test]
@@ -68,8 +72,10 @@ fn liouville_with_saltations() {
 
 /// The monodromy against central differences of the map y(t) -> y(t + T), each
 /// perturbed start simulated afresh with `Simulation` at rtol 1e-12, on three
-/// trajectories with contact loss (one per law): in the state scales
-/// (D^-1 M D), max |M - M_fd| <= 1e-5 max |M|.
+/// period-1 orbits with contact loss (one per law): in the state scales
+/// (D^-1 M D), max |M - M_fd| <= 1e-5 max |M| (measured 3e-7 to 9e-7 of max |M| = 6 to 9;
+/// without the saltations the product of the transfer matrices misses by 0.2 to 0.6
+/// under `kelvinVoigt` and `noTension`).
 #[test]
 fn monodromy_against_finite_differences() {
     for (rpm, law) in [

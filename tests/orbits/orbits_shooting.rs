@@ -1,0 +1,145 @@
+//! Shooting (`orbits::Shooting`, docs/orbits.md "Shooting"): the linear branch against
+//! its harmonic solution and its multipliers against exp(lambda T); periodicity of
+//! orbits with contact loss, simulated afresh with `Simulation`.
+
+use crate::support::*;
+use double_helical_gear::model::{ContactMode, GearModel, Params, Torques, N_STATES};
+use double_helical_gear::orbits::{Orbit, Shooting};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
+use nalgebra::{Complex, DMatrix, DVector};
+
+fn shoot(p: &Params, torques: Torques, period: usize, settle: usize) -> (GearModel, Orbit) {
+    let (_, guess) = settled(p, torques, settle);
+    let model = GearModel::loaded(p.clone(), Some(torques.motor)).unwrap();
+    let orbit = Shooting::new(&model, torques)
+        .unwrap()
+        .solve(&guess, period)
+        .unwrap();
+    (model, orbit)
+}
+
+/// Permanent contact under a light transmission error (e_a = 1 um, K_ma = 0, 5000 rpm):
+/// the system is linear and time-invariant in its mode, x' = A x + b0 + b1 cos(w_h t) +
+/// b2 sin(w_h t). The shot orbit equals its harmonic solution
+/// x(0) = -A^-1 b0 + Re((i w_h - A)^-1 (b1 - i b2)) to 1e-8 in the state scales (b_n
+/// for a displacement), and its 18 multipliers equal exp(lambda T) of A's eigenvalues
+/// (in the vibration coordinates) to 1e-8; the 6 trivial ones are 1 to 1e-6 (two by
+/// two Jordan blocks: a shift and a drift, whose computed eigenvalues split as the
+/// square root of the rounding). Measured: 4.5e-10 and 1.3e-10.
+#[test]
+fn linear_branch_is_the_harmonic_solution() {
+    let p = Params {
+        k_ma: 0.0,
+        e_a_l: 1e-6,
+        e_a_r: 1e-6,
+        ..paper(5000.0, crate::support::LAWS[0])
+    };
+    let torques = Torques::default();
+    let (model, orbit) = shoot(&p, torques, 1, 20);
+    assert!(orbit.flow.switches.is_empty(), "permanent contact expected");
+    let shooting = Shooting::new(&model, torques).unwrap();
+    let c = &shooting.coordinates;
+    let drive = [ContactMode::Drive; 2];
+    let zero = [0.0; N_STATES];
+    let a = model.jacobian_in(drive, 0.0, &zero);
+    let a = c.reduce_matrix(&nalgebra::SMatrix::from_fn(|r, k| a[r][k]));
+    let w = model.geometry().w_h;
+    let period = shooting.mesh_period();
+    let forcing = |t: f64| {
+        let mut f = [0.0; N_STATES];
+        model.rhs_in(drive, t, &zero, torques, &mut f);
+        c.reduce(&f)
+    };
+    let (at0, at90, at180) = (forcing(0.0), forcing(0.25 * period), forcing(0.5 * period));
+    let b0 = (&at0 + &at180) / 2.0;
+    let b1 = (&at0 - &at180) / 2.0;
+    let b2 = &at90 - &b0;
+    let n = c.dimension();
+    assert_eq!((n, c.trivial_directions()), (18, 3));
+    let steady = -a.clone().lu().solve(&b0).unwrap();
+    let complex = |m: &DMatrix<f64>| m.map(|x| Complex::new(x, 0.0));
+    let shifted = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, w) - complex(&a);
+    let rhs = DVector::from_fn(n, |k, _| Complex::new(b1[k], -b2[k]));
+    let z = shifted.lu().solve(&rhs).unwrap();
+    let harmonic = steady + z.map(|x| x.re);
+    let error = (&orbit.coordinates - &harmonic).amax();
+    println!(
+        "orbit against the harmonic solution: {error:.2e} (of {:.3})",
+        harmonic.amax()
+    );
+    assert!(error < 1e-8, "{error:e}");
+
+    let mut expected: Vec<Complex<f64>> = a
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| {
+            let m = (l.re * period).exp();
+            Complex::new(m * (l.im * period).cos(), m * (l.im * period).sin())
+        })
+        .collect();
+    let mut worst = 0.0f64;
+    for mu in &orbit.multipliers {
+        let (k, d) = expected
+            .iter()
+            .enumerate()
+            .map(|(k, e)| (k, (e - mu).norm()))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap();
+        worst = worst.max(d);
+        expected.remove(k);
+    }
+    println!(
+        "multipliers against exp(lambda T): {worst:.2e}, mu_max {:.6}",
+        orbit.mu_max()
+    );
+    assert!(worst < 1e-8, "{worst:e}");
+    assert_eq!(orbit.trivial.len(), 6);
+    for mu in &orbit.trivial {
+        assert!((mu - Complex::new(1.0, 0.0)).norm() < 1e-6, "trivial {mu}");
+    }
+}
+
+/// An orbit returns to its state after its period, simulated afresh with `Simulation`
+/// at rtol 1e-12 from the orbit's start (rigid rolling included): y(kT) minus the rigid
+/// rolling at kT equals the start minus the rigid rolling at 0 to 1e-8 in the state
+/// scales (b_n for a displacement), every law, with contact loss (measured 2e-10 to 3e-10),
+/// and the unstable orbit of `noTension` at 4750 rpm too (mu_max 1.53).
+#[test]
+fn orbits_are_periodic_when_simulated_afresh() {
+    let mut cases: Vec<(Params, &str)> = LAWS
+        .iter()
+        .map(|&law| (paper(6700.0, law), "6700 rpm"))
+        .collect();
+    cases.push((paper(4750.0, LAWS[2]), "4750 rpm"));
+    for (p, name) in cases {
+        let torques = Torques::default();
+        let (model, orbit) = shoot(&p, torques, 1, 200);
+        assert!(
+            !orbit.flow.switches.is_empty(),
+            "{name}: contact loss expected"
+        );
+        let shooting = Shooting::new(&model, torques).unwrap();
+        let t = shooting.mesh_period() * orbit.period as f64;
+        let options = SolverOptions {
+            rtol: 1e-12,
+            ..SolverOptions::default()
+        };
+        let mut sim =
+            Simulation::from_state(p.clone(), options, torques, 0.0, orbit.start).unwrap();
+        sim.advance_to(t).unwrap();
+        let end = sim.state();
+        let c = &shooting.coordinates;
+        let (r0, r1) = (c.rigid_rolling(p.speed, 0.0), c.rigid_rolling(p.speed, t));
+        let scale = model.state_scales();
+        let gap = (0..N_STATES)
+            .map(|k| ((end[k] - r1[k]) - (orbit.start[k] - r0[k])).abs() / scale[k])
+            .fold(0.0, f64::max);
+        println!(
+            "{name} {:?}: {} switches, mu_max {:.6}, gap after the period {gap:.2e}",
+            p.contact_law,
+            orbit.flow.switches.len(),
+            orbit.mu_max()
+        );
+        assert!(gap < 1e-8, "{name} {:?}: {gap:e}", p.contact_law);
+    }
+}
