@@ -8,12 +8,17 @@
 //! a transfer matrix per segment, a saltation matrix per switch, the monodromy as
 //! their product (`flow`).
 
+mod branch;
+mod continuation;
+mod diagram;
 mod flow;
 mod saltation;
 mod shooting;
 mod variational;
 mod vibration;
 
+pub use branch::{Bifurcation, BifurcationKind, Branch};
+pub use continuation::{tangent, Continuation, ContinuationSettings, Point, SPEED_UNIT};
 pub use flow::{flow, Flow, Segment};
 pub use saltation::{Matrix, Switch, Vector};
 pub use shooting::{Orbit, Shooting};

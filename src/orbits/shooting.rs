@@ -7,6 +7,7 @@ use super::flow::{flow, Flow};
 use super::vibration::VibrationCoordinates;
 use super::OrbitError;
 use crate::model::{GearModel, Torques, N_STATES};
+use crate::simulation::{SimError, Simulation, SolverOptions};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// A periodic orbit and its stability.
@@ -23,6 +24,8 @@ pub struct Orbit {
     pub start: [f64; N_STATES],
     /// The flow over the k periods from `start`, with its segments and switches.
     pub flow: Flow,
+    /// P(r): the vibration coordinates after the k periods.
+    pub image: DVector<f64>,
     /// The derivative of P in the vibration coordinates.
     pub monodromy: DMatrix<f64>,
     /// Eigenvalues of `monodromy`, by decreasing modulus.
@@ -56,14 +59,28 @@ pub struct Shooting<'a> {
 
 impl<'a> Shooting<'a> {
     pub fn new(model: &'a GearModel, torques: Torques) -> Result<Self, OrbitError> {
-        Ok(Shooting {
+        Ok(Self::with_coordinates(
             model,
             torques,
-            coordinates: VibrationCoordinates::new(model)?,
+            VibrationCoordinates::new(model)?,
+        ))
+    }
+
+    /// With vibration coordinates already derived (they depend on the supports and the
+    /// geometry, not on the speed or the torques).
+    pub fn with_coordinates(
+        model: &'a GearModel,
+        torques: Torques,
+        coordinates: VibrationCoordinates,
+    ) -> Self {
+        Shooting {
+            model,
+            torques,
+            coordinates,
             rtol: 1e-11,
             tolerance: 1e-10,
             max_iterations: 20,
-        })
+        }
     }
 
     /// The mesh period T = 2 pi / w_h.
@@ -80,7 +97,8 @@ impl<'a> Shooting<'a> {
         let t1 = period as f64 * self.mesh_period();
         let flow = flow(self.model, self.torques, 0.0, &start, t1, self.rtol)?;
         let monodromy = c.reduce_matrix(&flow.monodromy);
-        let residual = (c.reduce(&flow.end) - r).amax();
+        let image = c.reduce(&flow.end);
+        let residual = (&image - r).amax();
         let multipliers = by_modulus(monodromy.complex_eigenvalues().iter().copied());
         let trivial = by_modulus(
             c.trivial_matrix(&flow.monodromy)
@@ -94,12 +112,38 @@ impl<'a> Shooting<'a> {
             vibration,
             start,
             flow,
+            image,
             monodromy,
             multipliers,
             trivial,
             residual,
             iterations: 0,
         })
+    }
+
+    /// P(r) alone, without the variational equations (a `Simulation` from the orbit's
+    /// start at the same tolerance): for the derivative in a parameter.
+    pub fn image(&self, r: &DVector<f64>, period: usize) -> Result<DVector<f64>, OrbitError> {
+        let c = &self.coordinates;
+        let vibration = c.vibration_state(r);
+        let rigid = c.rigid_rolling(self.model.params().speed, 0.0);
+        let start: [f64; N_STATES] = std::array::from_fn(|k| vibration[k] + rigid[k]);
+        let options = SolverOptions {
+            rtol: self.rtol,
+            ..SolverOptions::default()
+        };
+        let failed = |e: SimError| OrbitError::Solver(e.to_string());
+        let mut sim = Simulation::from_state(
+            self.model.params().clone(),
+            options,
+            self.torques,
+            0.0,
+            start,
+        )
+        .map_err(failed)?;
+        sim.advance_to(period as f64 * self.mesh_period())
+            .map_err(failed)?;
+        Ok(c.reduce(&sim.state()))
     }
 
     /// Newton's iteration from the state `guess` (any state: its trivial part is
@@ -110,14 +154,13 @@ impl<'a> Shooting<'a> {
 
     /// Newton's iteration from vibration coordinates `r`.
     pub fn solve_from(&self, mut r: DVector<f64>, period: usize) -> Result<Orbit, OrbitError> {
-        let c = &self.coordinates;
         for iteration in 0..=self.max_iterations {
             let mut orbit = self.map(&r, period)?;
             orbit.iterations = iteration;
             if orbit.residual <= self.tolerance {
                 return Ok(orbit);
             }
-            let step = newton_step(&orbit.monodromy, &(c.reduce(&orbit.flow.end) - &r))?;
+            let step = newton_step(&orbit.monodromy, &(&orbit.image - &r))?;
             r += step;
         }
         Err(OrbitError::NoConvergence(format!(
@@ -128,7 +171,10 @@ impl<'a> Shooting<'a> {
 }
 
 /// The Newton step dr with (M - I) dr = -(P(r) - r).
-fn newton_step(m: &DMatrix<f64>, residual: &DVector<f64>) -> Result<DVector<f64>, OrbitError> {
+pub(super) fn newton_step(
+    m: &DMatrix<f64>,
+    residual: &DVector<f64>,
+) -> Result<DVector<f64>, OrbitError> {
     let n = m.nrows();
     (m - DMatrix::identity(n, n))
         .lu()
@@ -136,7 +182,7 @@ fn newton_step(m: &DMatrix<f64>, residual: &DVector<f64>) -> Result<DVector<f64>
         .ok_or_else(|| OrbitError::NoConvergence("M - I is singular (a multiplier 1)".into()))
 }
 
-fn by_modulus(values: impl Iterator<Item = Complex<f64>>) -> Vec<Complex<f64>> {
+pub(super) fn by_modulus(values: impl Iterator<Item = Complex<f64>>) -> Vec<Complex<f64>> {
     let mut v: Vec<_> = values.collect();
     v.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     v

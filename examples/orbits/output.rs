@@ -1,0 +1,136 @@
+//! The example's files: one CSV row per orbit (with its extremes, from a fresh
+//! simulation of the orbit) and the bifurcations as JSON.
+
+use double_helical_gear::model::{Params, Torques, N_STATES};
+use double_helical_gear::orbits::{Branch, SPEED_UNIT};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
+use std::io::Write;
+use std::path::Path;
+
+/// Samples per mesh period of the orbit's extremes.
+const SAMPLES: usize = 128;
+
+/// One orbit of a branch, as `branches.csv` writes it.
+pub struct Row {
+    pub branch: usize,
+    pub period: usize,
+    pub speed_rpm: f64,
+    pub stable: bool,
+    pub mu_max: f64,
+    /// Largest dynamic factor of either helix over the orbit, and the extremes of the
+    /// deflections (m).
+    pub kv_max: f64,
+    pub delta_min: f64,
+    pub delta_max: f64,
+    pub x0: [f64; N_STATES],
+}
+
+pub fn rows(
+    base: &Params,
+    torques: Torques,
+    branches: &[Branch],
+) -> Result<Vec<Row>, Box<dyn std::error::Error>> {
+    let mut rows = Vec::new();
+    for (b, branch) in branches.iter().enumerate() {
+        for p in &branch.points {
+            let params = Params {
+                speed: p.speed,
+                ..base.clone()
+            };
+            let options = SolverOptions {
+                rtol: 1e-9,
+                ..SolverOptions::default()
+            };
+            let mut sim = Simulation::from_state(params, options, torques, 0.0, p.orbit.start)?;
+            let period = 2.0 * std::f64::consts::PI / sim.geometry().w_h;
+            let (mut kv, mut lo, mut hi) = (0.0f64, f64::INFINITY, f64::NEG_INFINITY);
+            let n = SAMPLES * branch.period;
+            for k in 1..=n {
+                sim.advance_to(period * branch.period as f64 * k as f64 / n as f64)?;
+                for h in sim.outputs().mesh {
+                    kv = kv.max(h.dynamic_factor);
+                    lo = lo.min(h.deflection);
+                    hi = hi.max(h.deflection);
+                }
+            }
+            rows.push(Row {
+                branch: b,
+                period: branch.period,
+                speed_rpm: p.speed / SPEED_UNIT * 1000.0,
+                stable: p.orbit.mu_max() < 1.0,
+                mu_max: p.orbit.mu_max(),
+                kv_max: kv,
+                delta_min: lo,
+                delta_max: hi,
+                x0: p.orbit.vibration,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+pub fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write!(
+        f,
+        "branch,period,speed_rpm,stable,mu_max,kv_max,delta_min,delta_max"
+    )?;
+    for k in 1..=N_STATES {
+        write!(f, ",x0_{k}")?;
+    }
+    writeln!(f)?;
+    for r in rows {
+        write!(
+            f,
+            "{},{},{:.6},{},{:.9},{:.6},{:.9e},{:.9e}",
+            r.branch,
+            r.period,
+            r.speed_rpm,
+            u8::from(r.stable),
+            r.mu_max,
+            r.kv_max,
+            r.delta_min,
+            r.delta_max
+        )?;
+        for x in r.x0 {
+            write!(f, ",{x:.12e}")?;
+        }
+        writeln!(f)?;
+    }
+    Ok(())
+}
+
+pub fn write_json(
+    path: &Path,
+    branches: &[Branch],
+    args: &impl std::fmt::Debug,
+) -> std::io::Result<()> {
+    let bifurcations: Vec<_> = branches
+        .iter()
+        .enumerate()
+        .flat_map(|(b, branch)| {
+            branch.bifurcations.iter().map(move |f| {
+                serde_json::json!({
+                    "branch": b,
+                    "period": branch.period,
+                    "kind": f.kind,
+                    "speed_rpm": f.speed / SPEED_UNIT * 1000.0,
+                    "located": f.point.is_some(),
+                    "multiplier": [f.multiplier.re, f.multiplier.im],
+                    "after_point": f.after,
+                })
+            })
+        })
+        .collect();
+    let ends: Vec<_> = branches
+        .iter()
+        .enumerate()
+        .map(|(b, branch)| serde_json::json!({"branch": b, "period": branch.period, "points": branch.points.len(), "end": branch.end}))
+        .collect();
+    let doc = serde_json::json!({
+        "arguments": format!("{args:?}"),
+        "branches": ends,
+        "bifurcations": bifurcations,
+    });
+    std::fs::write(path, serde_json::to_string_pretty(&doc)? + "\n")
+}

@@ -1,0 +1,283 @@
+//! Following a branch of period-k orbits step by step (docs/orbits.md,
+//! "Continuation"), and the bifurcations met on the way: folds (the tangent's speed
+//! component changes sign), period doublings (det(M + I) changes sign: a real multiplier
+//! crosses -1), Neimark-Sacker points (a complex pair leaves or enters the unit circle)
+//! and grazings (the sequence of contact switches changes). Folds and period doublings
+//! are located by regula falsi on the arclength; at a period doubling the branch of
+//! period 2k starts along the null vector of M + I.
+
+use super::continuation::{Continuation, Point, SPEED_UNIT};
+use super::OrbitError;
+use crate::model::ContactMode;
+use nalgebra::{Complex, DMatrix, DVector};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub enum BifurcationKind {
+    Fold,
+    PeriodDoubling,
+    NeimarkSacker,
+    Grazing,
+}
+
+/// A bifurcation met between two points of a branch.
+#[derive(Clone, Debug)]
+pub struct Bifurcation {
+    pub kind: BifurcationKind,
+    /// Speed (rad/s): of the located point, else the mean of the two points around it.
+    pub speed: f64,
+    /// The located point (folds and period doublings), else `None`.
+    pub point: Option<Point>,
+    /// The critical multiplier (at the located point, else at the later point).
+    pub multiplier: Complex<f64>,
+    /// Index of the point after it in the branch.
+    pub after: usize,
+}
+
+/// A branch of period-k orbits.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    pub period: usize,
+    pub points: Vec<Point>,
+    pub bifurcations: Vec<Bifurcation>,
+    /// Why the continuation stopped.
+    pub end: String,
+}
+
+/// The test functions at a point.
+struct Tests {
+    fold: f64,
+    doubling: f64,
+    unstable: usize,
+    sequence: Vec<(usize, ContactMode, ContactMode)>,
+}
+
+fn tests(p: &Point) -> Tests {
+    let m = &p.orbit.monodromy;
+    let n = m.nrows();
+    Tests {
+        fold: p.tangent[n],
+        doubling: doubling_test(p),
+        unstable: p
+            .orbit
+            .multipliers
+            .iter()
+            .filter(|m| m.norm() > 1.0)
+            .count(),
+        sequence: p
+            .orbit
+            .flow
+            .switches
+            .iter()
+            .map(|s| (s.helix, s.from, s.to))
+            .collect(),
+    }
+}
+
+/// det(M + I) = prod (mu_i + 1): changes sign where a real multiplier crosses -1.
+fn doubling_test(p: &Point) -> f64 {
+    let m = &p.orbit.monodromy;
+    (m + DMatrix::identity(m.nrows(), m.ncols())).determinant()
+}
+
+fn fold_test(p: &Point) -> f64 {
+    p.tangent[p.tangent.len() - 1]
+}
+
+/// The multiplier nearest to `target` (nearest the unit circle when `None`).
+fn critical(p: &Point, target: Option<Complex<f64>>) -> Complex<f64> {
+    let distance = |m: &Complex<f64>| match target {
+        Some(t) => (m - t).norm(),
+        None => (m.norm() - 1.0).abs(),
+    };
+    p.orbit
+        .multipliers
+        .iter()
+        .copied()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .unwrap_or_default()
+}
+
+impl Continuation {
+    /// Follows the branch of period `period` from `start` along its tangent until it
+    /// leaves the speed range, the step falls below `ds_min` or `max_points` are reached.
+    pub fn follow(&self, start: Point, period: usize) -> Branch {
+        let s = &self.settings;
+        let mut branch = Branch {
+            period,
+            points: vec![start],
+            bifurcations: Vec::new(),
+            end: format!("{} points", s.max_points),
+        };
+        let mut ds = s.ds;
+        while branch.points.len() < s.max_points {
+            let last = branch.points.last().expect("a start");
+            let predicted = last.unknowns() + &last.tangent * ds;
+            let next = match self.correct(&predicted, &last.tangent, period) {
+                Ok(p) => p,
+                Err(e) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        branch.end = format!(
+                            "step below {} at {:.1} rpm: {e}",
+                            s.ds_min,
+                            last.speed / SPEED_UNIT * 1000.0
+                        );
+                        break;
+                    }
+                    continue;
+                }
+            };
+            let found = self.detect(last, &next, ds, period, branch.points.len());
+            branch.bifurcations.extend(found);
+            let speed = next.speed;
+            branch.points.push(next);
+            if !(s.from..=s.to).contains(&speed) {
+                branch.end = format!(
+                    "left the speed range at {:.1} rpm",
+                    speed / SPEED_UNIT * 1000.0
+                );
+                break;
+            }
+            ds = (ds * 1.5).min(s.ds_max);
+        }
+        branch
+    }
+
+    /// The bifurcations between consecutive points `a` and `b` (`b` reached with step
+    /// `ds` from `a`, and to be stored at index `after`).
+    fn detect(
+        &self,
+        a: &Point,
+        b: &Point,
+        ds: f64,
+        period: usize,
+        after: usize,
+    ) -> Vec<Bifurcation> {
+        let (ta, tb) = (tests(a), tests(b));
+        let mut found = Vec::new();
+        let middle = 0.5 * (a.speed + b.speed);
+        let located = |kind, test: fn(&Point) -> f64, ga: f64, gb: f64, target| {
+            let point = self.locate(a, ds, ga, gb, test, period);
+            let at = point.as_ref().unwrap_or(b);
+            Bifurcation {
+                kind,
+                speed: point.as_ref().map_or(middle, |p| p.speed),
+                multiplier: critical(at, target),
+                point,
+                after,
+            }
+        };
+        let fold = ta.fold.signum() != tb.fold.signum();
+        let doubling = ta.doubling.signum() != tb.doubling.signum();
+        if fold {
+            found.push(located(
+                BifurcationKind::Fold,
+                fold_test,
+                ta.fold,
+                tb.fold,
+                Some(Complex::new(1.0, 0.0)),
+            ));
+        }
+        if doubling {
+            found.push(located(
+                BifurcationKind::PeriodDoubling,
+                doubling_test,
+                ta.doubling,
+                tb.doubling,
+                Some(Complex::new(-1.0, 0.0)),
+            ));
+        }
+        let crossing = critical(b, None);
+        if !fold && !doubling && ta.unstable.abs_diff(tb.unstable) == 2 && crossing.im.abs() > 1e-9
+        {
+            found.push(Bifurcation {
+                kind: BifurcationKind::NeimarkSacker,
+                speed: middle,
+                point: None,
+                multiplier: crossing,
+                after,
+            });
+        }
+        if ta.sequence != tb.sequence {
+            found.push(Bifurcation {
+                kind: BifurcationKind::Grazing,
+                speed: middle,
+                point: None,
+                multiplier: crossing,
+                after,
+            });
+        }
+        found
+    }
+
+    /// Regula falsi (Illinois) on the arclength from `a` for a zero of `test`, which is
+    /// `ga` at `a` and `gb` at the step `ds`; `None` if a corrector fails.
+    fn locate(
+        &self,
+        a: &Point,
+        ds: f64,
+        ga: f64,
+        gb: f64,
+        test: fn(&Point) -> f64,
+        period: usize,
+    ) -> Option<Point> {
+        let u = a.unknowns();
+        let (mut lo, mut glo, mut hi, mut ghi) = (0.0, ga, ds, gb);
+        let mut best: Option<Point> = None;
+        for _ in 0..10 {
+            let x = hi - ghi * (hi - lo) / (ghi - glo);
+            let p = self
+                .correct(&(&u + &a.tangent * x), &a.tangent, period)
+                .ok()?;
+            let g = test(&p);
+            if g.signum() == glo.signum() {
+                (lo, glo) = (x, g);
+                ghi *= 0.5;
+            } else {
+                (hi, ghi) = (x, g);
+                glo *= 0.5;
+            }
+            best = Some(p);
+            if (hi - lo).abs() <= 1e-7 * ds.abs().max(1e-12) {
+                break;
+            }
+        }
+        best
+    }
+
+    /// The first point of the period-2k branch born at the period doubling `at` (a point
+    /// of the period-k branch): along the null vector v of M + I, on the hyperplane
+    /// normal to (v, 0) a step `ds` away, and not an orbit of period k.
+    pub fn doubled(&self, at: &Point, period: usize) -> Result<Point, OrbitError> {
+        let m = &at.orbit.monodromy;
+        let n = m.nrows();
+        let svd = (m + DMatrix::identity(n, n)).svd(false, true);
+        let v_t = svd.v_t.expect("V requested");
+        let smallest = svd.singular_values.imin();
+        let mut direction = DVector::zeros(n + 1);
+        direction
+            .rows_mut(0, n)
+            .copy_from(&v_t.row(smallest).transpose());
+        let mut last = OrbitError::NoConvergence("no period-doubled orbit found".into());
+        for ds in [0.05, 0.02, 0.1, 0.2] {
+            let predicted = at.unknowns() + &direction * ds;
+            match self.correct(&predicted, &direction, 2 * period) {
+                Ok(p) => {
+                    let model = self.model(p.speed / SPEED_UNIT)?;
+                    let shooting = super::shooting::Shooting::with_coordinates(
+                        &model,
+                        self.torques,
+                        self.coordinates.clone(),
+                    );
+                    let image = shooting.image(&p.orbit.coordinates, period)?;
+                    if (image - &p.orbit.coordinates).amax() > 1e-6 {
+                        return Ok(p);
+                    }
+                }
+                Err(e) => last = e,
+            }
+        }
+        Err(last)
+    }
+}

@@ -1,0 +1,227 @@
+//! Pseudo-arclength continuation of period-k orbits in the pinion speed
+//! (docs/orbits.md, "Continuation"): the unknowns u = (r, s), the vibration
+//! coordinates and the speed in units of 1000 rpm; the equations P(r, s) - r = 0 and
+//! t . (u - u_pred) = 0, with t the branch's unit tangent. The derivative of P in r is
+//! the monodromy of the variational equations; in s, a central difference of the map
+//! (the speed changes the mesh period, the forcing and the rigid rolling at once).
+
+use super::shooting::{Orbit, Shooting};
+use super::vibration::VibrationCoordinates;
+use super::OrbitError;
+use crate::model::{GearModel, Params, Torques, N_STATES};
+use nalgebra::{DMatrix, DVector};
+
+/// The unit of the continuation's speed coordinate s: 1000 rpm, in rad/s.
+pub const SPEED_UNIT: f64 = 1000.0 * std::f64::consts::PI / 30.0;
+/// Half-width of the central difference in s (0.1 rpm).
+const SPEED_STEP: f64 = 1e-4;
+
+/// How far and how finely a branch is followed.
+#[derive(Clone, Copy, Debug)]
+pub struct ContinuationSettings {
+    /// The speed range (rad/s): a branch stops when it leaves it.
+    pub from: f64,
+    pub to: f64,
+    /// Arclength steps in (r, s) (r in the state scales, s in 1000 rpm): first, least,
+    /// largest.
+    pub ds: f64,
+    pub ds_min: f64,
+    pub ds_max: f64,
+    pub max_points: usize,
+    /// The flow's relative tolerance and Newton's on |P(r) - r| (state scales).
+    pub rtol: f64,
+    pub tolerance: f64,
+    /// Most Newton iterations of one corrector.
+    pub max_iterations: usize,
+}
+
+impl Default for ContinuationSettings {
+    fn default() -> Self {
+        ContinuationSettings {
+            from: 3000.0 * std::f64::consts::PI / 30.0,
+            to: 9000.0 * std::f64::consts::PI / 30.0,
+            ds: 0.02,
+            ds_min: 1e-5,
+            ds_max: 0.1,
+            max_points: 2000,
+            rtol: 1e-10,
+            tolerance: 1e-9,
+            max_iterations: 8,
+        }
+    }
+}
+
+/// One point of a branch: its orbit, its speed (rad/s) and the unit tangent (r, s).
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub speed: f64,
+    pub orbit: Orbit,
+    pub tangent: DVector<f64>,
+    /// [M - I | P_s] at the point: the corrector's and the tangent's matrix.
+    pub jacobian: DMatrix<f64>,
+}
+
+impl Point {
+    /// u = (r, s).
+    pub fn unknowns(&self) -> DVector<f64> {
+        let n = self.orbit.coordinates.len();
+        let mut u = DVector::zeros(n + 1);
+        u.rows_mut(0, n).copy_from(&self.orbit.coordinates);
+        u[n] = self.speed / SPEED_UNIT;
+        u
+    }
+}
+
+/// Period-k orbits of one parameter set under constant torques, as functions of the
+/// speed.
+#[derive(Clone, Debug)]
+pub struct Continuation {
+    /// The parameters; the speed is the continuation's.
+    pub base: Params,
+    pub torques: Torques,
+    pub coordinates: VibrationCoordinates,
+    pub settings: ContinuationSettings,
+}
+
+impl Continuation {
+    pub fn new(
+        base: Params,
+        torques: Torques,
+        settings: ContinuationSettings,
+    ) -> Result<Self, OrbitError> {
+        let model = GearModel::loaded(base.clone(), Some(torques.motor))
+            .map_err(|e| OrbitError::Unsupported(e.to_string()))?;
+        Ok(Continuation {
+            coordinates: VibrationCoordinates::new(&model)?,
+            base,
+            torques,
+            settings,
+        })
+    }
+
+    /// The model at speed coordinate `s`.
+    pub fn model(&self, s: f64) -> Result<GearModel, OrbitError> {
+        let params = Params {
+            speed: s * SPEED_UNIT,
+            ..self.base.clone()
+        };
+        GearModel::loaded(params, Some(self.torques.motor))
+            .map_err(|e| OrbitError::Unsupported(e.to_string()))
+    }
+
+    fn shooting<'m>(&self, model: &'m GearModel) -> Shooting<'m> {
+        let mut s = Shooting::with_coordinates(model, self.torques, self.coordinates.clone());
+        s.rtol = self.settings.rtol;
+        s.tolerance = self.settings.tolerance;
+        s
+    }
+
+    /// The orbit's pieces at u = (r, s) and [M - I | P_s].
+    pub fn evaluate(
+        &self,
+        u: &DVector<f64>,
+        period: usize,
+    ) -> Result<(Orbit, DMatrix<f64>), OrbitError> {
+        let n = u.len() - 1;
+        let (r, s) = (u.rows(0, n).into_owned(), u[n]);
+        let model = self.model(s)?;
+        let orbit = self.shooting(&model).map(&r, period)?;
+        let image = |s: f64| -> Result<DVector<f64>, OrbitError> {
+            let m = self.model(s)?;
+            self.shooting(&m).image(&r, period)
+        };
+        let p_s = (image(s + SPEED_STEP)? - image(s - SPEED_STEP)?) / (2.0 * SPEED_STEP);
+        let mut jacobian = DMatrix::zeros(n, n + 1);
+        jacobian
+            .view_mut((0, 0), (n, n))
+            .copy_from(&(&orbit.monodromy - DMatrix::identity(n, n)));
+        jacobian.column_mut(n).copy_from(&p_s);
+        Ok((orbit, jacobian))
+    }
+
+    /// The orbit at the fixed speed `speed` (rad/s) from the state `guess`, as the first
+    /// point of a branch heading towards increasing speed when `up`.
+    pub fn first_point(
+        &self,
+        guess: &[f64; N_STATES],
+        speed: f64,
+        period: usize,
+        up: bool,
+    ) -> Result<Point, OrbitError> {
+        let model = self.model(speed / SPEED_UNIT)?;
+        let orbit = self.shooting(&model).solve(guess, period)?;
+        let n = orbit.coordinates.len();
+        let mut u = DVector::zeros(n + 1);
+        u.rows_mut(0, n).copy_from(&orbit.coordinates);
+        u[n] = speed / SPEED_UNIT;
+        let (orbit, jacobian) = self.evaluate(&u, period)?;
+        let mut heading = DVector::zeros(n + 1);
+        heading[n] = if up { 1.0 } else { -1.0 };
+        let tangent = tangent(&jacobian, &heading)?;
+        Ok(Point {
+            speed,
+            orbit,
+            tangent,
+            jacobian,
+        })
+    }
+
+    /// Newton's corrector on the hyperplane through `predicted` normal to `normal`,
+    /// then the tangent there (oriented along `normal`).
+    pub fn correct(
+        &self,
+        predicted: &DVector<f64>,
+        normal: &DVector<f64>,
+        period: usize,
+    ) -> Result<Point, OrbitError> {
+        let n = predicted.len() - 1;
+        let mut u = predicted.clone();
+        for _ in 0..self.settings.max_iterations {
+            let (orbit, jacobian) = self.evaluate(&u, period)?;
+            let residual = &orbit.image - &orbit.coordinates;
+            let along = normal.dot(&(&u - predicted));
+            if orbit.residual <= self.settings.tolerance && along.abs() <= 1e-12 {
+                let tangent = tangent(&jacobian, normal)?;
+                return Ok(Point {
+                    speed: u[n] * SPEED_UNIT,
+                    orbit,
+                    tangent,
+                    jacobian,
+                });
+            }
+            let mut system = DMatrix::zeros(n + 1, n + 1);
+            system.view_mut((0, 0), (n, n + 1)).copy_from(&jacobian);
+            system.row_mut(n).copy_from(&normal.transpose());
+            let mut rhs = DVector::zeros(n + 1);
+            rhs.rows_mut(0, n).copy_from(&(-residual));
+            rhs[n] = -along;
+            let step = system.lu().solve(&rhs).ok_or_else(|| {
+                OrbitError::NoConvergence("singular corrector (a branch point)".into())
+            })?;
+            u += step;
+        }
+        Err(OrbitError::NoConvergence(format!(
+            "{} corrector iterations",
+            self.settings.max_iterations
+        )))
+    }
+}
+
+/// The unit tangent of the branch: the null vector of [M - I | P_s], oriented along
+/// `heading`.
+pub fn tangent(
+    jacobian: &DMatrix<f64>,
+    heading: &DVector<f64>,
+) -> Result<DVector<f64>, OrbitError> {
+    let n = jacobian.nrows();
+    let mut system = DMatrix::zeros(n + 1, n + 1);
+    system.view_mut((0, 0), (n, n + 1)).copy_from(jacobian);
+    system.row_mut(n).copy_from(&heading.transpose());
+    let mut rhs = DVector::zeros(n + 1);
+    rhs[n] = 1.0;
+    let t = system
+        .lu()
+        .solve(&rhs)
+        .ok_or_else(|| OrbitError::NoConvergence("no tangent (a branch point)".into()))?;
+    Ok(&t / t.norm())
+}

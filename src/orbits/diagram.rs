@@ -1,0 +1,102 @@
+//! The bifurcation diagram in speed (docs/orbits.md, "Continuation"): the period-1
+//! branch from the lower end of the speed range, started on the orbit a simulation
+//! settles on, and at each located period doubling the branch of twice the period, up
+//! to a largest period.
+
+use super::branch::{BifurcationKind, Branch};
+use super::continuation::{Continuation, SPEED_UNIT};
+use super::OrbitError;
+use crate::model::Params;
+use crate::simulation::{Simulation, SolverOptions};
+
+/// Mesh periods simulated from the equilibrium before the first shooting.
+const SETTLING_PERIODS: usize = 300;
+
+impl Continuation {
+    /// The state a simulation from the equilibrium reaches after `SETTLING_PERIODS`
+    /// mesh periods at `speed` (rad/s), at a whole number of periods (t = 0 of the
+    /// forcing).
+    pub fn settled(&self, speed: f64) -> Result<[f64; crate::model::N_STATES], OrbitError> {
+        let params = Params {
+            speed,
+            ..self.base.clone()
+        };
+        let failed = |e: crate::simulation::SimError| OrbitError::Solver(e.to_string());
+        let options = SolverOptions {
+            rtol: 1e-9,
+            ..SolverOptions::default()
+        };
+        let mut sim = Simulation::new(params, options, self.torques, 0.0).map_err(failed)?;
+        let period = 2.0 * std::f64::consts::PI / sim.geometry().w_h;
+        sim.advance_to(SETTLING_PERIODS as f64 * period)
+            .map_err(failed)?;
+        Ok(sim.state())
+    }
+
+    /// The period-1 branch from the lower end of the range upwards, and the branches of
+    /// period 2, 4, ... up to `max_period` born at its period doublings. `progress` is
+    /// told of each branch when it is done.
+    pub fn diagram(
+        &self,
+        max_period: usize,
+        progress: &mut dyn FnMut(&Branch),
+    ) -> Result<Vec<Branch>, OrbitError> {
+        let from = self.settings.from;
+        let guess = self.settled(from)?;
+        let first = self.first_point(&guess, from, 1, true)?;
+        let mut branches = vec![self.follow(first, 1)];
+        progress(&branches[0]);
+        let mut next = 0;
+        while next < branches.len() {
+            let (period, doublings): (usize, Vec<_>) = {
+                let b = &branches[next];
+                (
+                    b.period,
+                    b.bifurcations
+                        .iter()
+                        .filter(|f| f.kind == BifurcationKind::PeriodDoubling)
+                        .filter_map(|f| f.point.clone())
+                        .collect(),
+                )
+            };
+            next += 1;
+            if 2 * period > max_period {
+                continue;
+            }
+            for at in doublings {
+                // A doubling already met by a branch of twice the period is not started again.
+                let known = branches.iter().any(|b| {
+                    b.period == 2 * period
+                        && b.points
+                            .first()
+                            .is_some_and(|p| ((p.speed - at.speed) / SPEED_UNIT).abs() < 1e-3)
+                });
+                if known {
+                    continue;
+                }
+                match self.doubled(&at, period) {
+                    Ok(start) => {
+                        let b = self.follow(start, 2 * period);
+                        progress(&b);
+                        branches.push(b);
+                    }
+                    Err(e) => {
+                        let mut b = Branch {
+                            period: 2 * period,
+                            points: Vec::new(),
+                            bifurcations: Vec::new(),
+                            end: format!(
+                                "not started at the doubling at {:.1} rpm: {e}",
+                                at.speed / SPEED_UNIT * 1000.0
+                            ),
+                        };
+                        progress(&b);
+                        b.points.clear();
+                        branches.push(b);
+                    }
+                }
+            }
+        }
+        Ok(branches)
+    }
+}
