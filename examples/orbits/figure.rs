@@ -90,6 +90,7 @@ pub fn frequency_response(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .label_font((FONT, 15))

@@ -11,6 +11,9 @@ use super::OrbitError;
 use crate::model::ContactMode;
 use nalgebra::{Complex, DMatrix, DVector};
 
+/// The least cosine between the tangents of consecutive points.
+const MIN_TANGENT_COSINE: f64 = 0.98;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "camelCase")]
 pub enum BifurcationKind {
@@ -128,6 +131,12 @@ impl Continuation {
                     continue;
                 }
             };
+            // A step that turns the tangent much may have stepped over a fold pair or
+            // a knee: taken again shorter.
+            if next.tangent.dot(&last.tangent) < MIN_TANGENT_COSINE && ds > s.ds_min * 2.0 {
+                ds *= 0.5;
+                continue;
+            }
             let found = self.detect(last, &next, ds, period, branch.points.len());
             branch.bifurcations.extend(found);
             let speed = next.speed;

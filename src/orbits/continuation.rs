@@ -42,7 +42,7 @@ impl Default for ContinuationSettings {
             to: 9000.0 * std::f64::consts::PI / 30.0,
             ds: 0.02,
             ds_min: 1e-5,
-            ds_max: 0.1,
+            ds_max: 0.05,
             max_points: 2000,
             rtol: 1e-10,
             tolerance: 1e-9,
