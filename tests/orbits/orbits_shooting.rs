@@ -3,10 +3,10 @@
 //! orbits with contact loss, simulated afresh with `Simulation`.
 
 use crate::support::*;
-use double_helical_gear::model::{ContactMode, GearModel, Params, Torques, N_STATES};
+use double_helical_gear::model::{GearModel, Params, Torques, N_STATES};
 use double_helical_gear::orbits::{Orbit, Shooting};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::Complex;
 
 fn shoot(p: &Params, torques: Torques, period: usize, settle: usize) -> (GearModel, Orbit) {
     let (_, guess) = settled(p, torques, settle);
@@ -39,29 +39,9 @@ fn linear_branch_is_the_harmonic_solution() {
     assert!(orbit.flow.switches.is_empty(), "permanent contact expected");
     let shooting = Shooting::new(&model, torques).unwrap();
     let c = &shooting.coordinates;
-    let drive = [ContactMode::Drive; 2];
-    let zero = [0.0; N_STATES];
-    let a = model.jacobian_in(drive, 0.0, &zero);
-    let a = c.reduce_matrix(&nalgebra::SMatrix::from_fn(|r, k| a[r][k]));
-    let w = model.geometry().w_h;
     let period = shooting.mesh_period();
-    let forcing = |t: f64| {
-        let mut f = [0.0; N_STATES];
-        model.rhs_in(drive, t, &zero, torques, &mut f);
-        c.reduce(&f)
-    };
-    let (at0, at90, at180) = (forcing(0.0), forcing(0.25 * period), forcing(0.5 * period));
-    let b0 = (&at0 + &at180) / 2.0;
-    let b1 = (&at0 - &at180) / 2.0;
-    let b2 = &at90 - &b0;
-    let n = c.dimension();
-    assert_eq!((n, c.trivial_directions()), (18, 3));
-    let steady = -a.clone().lu().solve(&b0).unwrap();
-    let complex = |m: &DMatrix<f64>| m.map(|x| Complex::new(x, 0.0));
-    let shifted = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, w) - complex(&a);
-    let rhs = DVector::from_fn(n, |k, _| Complex::new(b1[k], -b2[k]));
-    let z = shifted.lu().solve(&rhs).unwrap();
-    let harmonic = steady + z.map(|x| x.re);
+    let (harmonic, a) = harmonic(&model, c, torques);
+    assert_eq!((c.dimension(), c.trivial_directions()), (18, 3));
     let error = (&orbit.coordinates - &harmonic).amax();
     println!(
         "orbit against the harmonic solution: {error:.2e} (of {:.3})",

@@ -1,7 +1,11 @@
 //! Cases shared by the orbit tests: the paper's gear under `meshPhase = time`.
 
-use double_helical_gear::model::{ContactLaw, MeshPhase, Params, Torques, N_STATES};
+use double_helical_gear::model::{
+    ContactLaw, ContactMode, GearModel, MeshPhase, Params, Torques, N_STATES,
+};
+use double_helical_gear::orbits::VibrationCoordinates;
 use double_helical_gear::simulation::{Simulation, SolverOptions};
+use nalgebra::{Complex, DMatrix, DVector};
 
 pub const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -41,4 +45,37 @@ pub fn settled(params: &Params, torques: Torques, periods: usize) -> (f64, [f64;
 
 pub fn mesh_period(sim: &Simulation) -> f64 {
     2.0 * std::f64::consts::PI / sim.geometry().w_h
+}
+
+/// The harmonic solution at t = 0 of the linear case (K_ma = 0, permanent drive-side
+/// contact), in the vibration coordinates: x' = A x + b0 + b1 cos(w_h t) + b2 sin(w_h t)
+/// has the periodic solution x(0) = -A^-1 b0 + Re((i w_h - A)^-1 (b1 - i b2)). The
+/// forcing is read from the right-hand side at y = 0 (it is affine); returns A too.
+pub fn harmonic(
+    model: &GearModel,
+    c: &VibrationCoordinates,
+    torques: Torques,
+) -> (DVector<f64>, DMatrix<f64>) {
+    let drive = [ContactMode::Drive; 2];
+    let zero = [0.0; N_STATES];
+    let a = model.jacobian_in(drive, 0.0, &zero);
+    let a = c.reduce_matrix(&nalgebra::SMatrix::from_fn(|r, k| a[r][k]));
+    let w = model.geometry().w_h;
+    let period = 2.0 * std::f64::consts::PI / w;
+    let forcing = |t: f64| {
+        let mut f = [0.0; N_STATES];
+        model.rhs_in(drive, t, &zero, torques, &mut f);
+        c.reduce(&f)
+    };
+    let (at0, at90, at180) = (forcing(0.0), forcing(0.25 * period), forcing(0.5 * period));
+    let b0 = (&at0 + &at180) / 2.0;
+    let b1 = (&at0 - &at180) / 2.0;
+    let b2 = &at90 - &b0;
+    let n = c.dimension();
+    let steady = -a.clone().lu().solve(&b0).unwrap();
+    let complex = |m: &DMatrix<f64>| m.map(|x| Complex::new(x, 0.0));
+    let shifted = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, w) - complex(&a);
+    let rhs = DVector::from_fn(n, |k, _| Complex::new(b1[k], -b2[k]));
+    let z = shifted.lu().solve(&rhs).unwrap();
+    (steady + z.map(|x| x.re), a)
 }

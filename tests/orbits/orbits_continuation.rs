@@ -1,0 +1,118 @@
+//! Pseudo-arclength continuation in speed (`orbits::Continuation`, docs/orbits.md
+//! "Continuation"): the tangent of the linear branch against the derivative of its
+//! harmonic solution, and a fold located where a multiplier is 1.
+
+use crate::support::*;
+use double_helical_gear::model::{ContactLaw, Params, Torques};
+use double_helical_gear::orbits::{
+    BifurcationKind, Continuation, ContinuationSettings, SPEED_UNIT,
+};
+
+/// The linear case (K_ma = 0, e_a = 1 um, permanent contact) from 4000 to 4300 rpm:
+/// every point equals the harmonic solution at its speed to 1e-8 (state scales), the
+/// tangent's direction dr/ds equals the derivative of the harmonic solution in s
+/// (central difference of it, +-0.01 rpm) to 1e-5 relative, and no bifurcation is
+/// reported.
+#[test]
+fn linear_branch_tangent_is_the_harmonic_derivative() {
+    let rpm = RPM;
+    let base = Params {
+        k_ma: 0.0,
+        e_a_l: 1e-6,
+        e_a_r: 1e-6,
+        ..paper(4000.0, ContactLaw::Paper)
+    };
+    let torques = Torques::default();
+    let settings = ContinuationSettings {
+        from: 4000.0 * rpm,
+        to: 4300.0 * rpm,
+        ds: 0.05,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(base, torques, settings).unwrap();
+    let guess = continuation.settled(4000.0 * rpm).unwrap();
+    let first = continuation
+        .first_point(&guess, 4000.0 * rpm, 1, true)
+        .unwrap();
+    let branch = continuation.follow(first, 1);
+    assert!(branch.points.len() >= 4, "{}", branch.end);
+    assert!(branch.bifurcations.is_empty(), "{:?}", branch.bifurcations);
+    let c = &continuation.coordinates;
+    let at = |s: f64| {
+        let model = continuation.model(s).unwrap();
+        harmonic(&model, c, torques).0
+    };
+    let (mut worst_point, mut worst_tangent) = (0.0f64, 0.0f64);
+    for p in &branch.points {
+        let s = p.speed / SPEED_UNIT;
+        worst_point = worst_point.max((&p.orbit.coordinates - at(s)).amax());
+        let h = 1e-5;
+        let derivative = (at(s + h) - at(s - h)) / (2.0 * h);
+        let n = derivative.len();
+        let t = &p.tangent;
+        let along = t.rows(0, n) / t[n];
+        worst_tangent = worst_tangent.max((along - &derivative).amax() / derivative.amax());
+    }
+    println!(
+        "{} points to {:.1} rpm: points {worst_point:.2e}, tangent {worst_tangent:.2e}",
+        branch.points.len(),
+        branch.points.last().unwrap().speed / rpm
+    );
+    assert!(worst_point < 1e-8, "{worst_point:e}");
+    assert!(worst_tangent < 1e-5, "{worst_tangent:e}");
+}
+
+/// The paper's case from 6000 rpm up: the period-1 branch turns at a fold near
+/// 6094 rpm (the contact-loss jump of docs/sweeps.md), located where the tangent's
+/// speed component vanishes; there a multiplier, computed independently from the
+/// monodromy, is 1 to 1e-4, and the branch is stable before it and unstable after.
+#[test]
+fn fold_is_located_where_a_multiplier_is_one() {
+    let rpm = RPM;
+    let settings = ContinuationSettings {
+        from: 6000.0 * rpm,
+        to: 6200.0 * rpm,
+        max_points: 60,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(
+        paper(6000.0, ContactLaw::Paper),
+        Torques::default(),
+        settings,
+    )
+    .unwrap();
+    let guess = continuation.settled(6000.0 * rpm).unwrap();
+    let first = continuation
+        .first_point(&guess, 6000.0 * rpm, 1, true)
+        .unwrap();
+    let branch = continuation.follow(first, 1);
+    let fold = branch
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::Fold)
+        .expect("a fold");
+    let point = fold.point.as_ref().expect("located");
+    let nearest = point
+        .orbit
+        .multipliers
+        .iter()
+        .map(|m| (m - nalgebra::Complex::new(1.0, 0.0)).norm())
+        .fold(f64::INFINITY, f64::min);
+    let n = point.tangent.len() - 1;
+    println!(
+        "fold at {:.4} rpm: |mu - 1| = {nearest:.2e}, t_s = {:.2e}; branch: {}",
+        fold.speed / rpm,
+        point.tangent[n],
+        branch.end
+    );
+    assert!(
+        (fold.speed / rpm - 6094.2).abs() < 0.5,
+        "{}",
+        fold.speed / rpm
+    );
+    assert!(nearest < 1e-4, "{nearest:e}");
+    assert!(point.tangent[n].abs() < 1e-4);
+    let before = &branch.points[fold.after - 1];
+    let after = &branch.points[fold.after];
+    assert!(before.orbit.mu_max() < 1.0 && after.orbit.mu_max() > 1.0);
+}
