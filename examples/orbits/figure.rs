@@ -80,6 +80,7 @@ pub fn frequency_response(
                 BifurcationKind::PeriodDoubling => "PD",
                 BifurcationKind::NeimarkSacker => "NS",
                 BifurcationKind::Grazing => "G",
+                BifurcationKind::BranchPoint => "BP",
             };
             chart.draw_series([Text::new(
                 mark.to_string(),

@@ -21,6 +21,10 @@ pub enum BifurcationKind {
     PeriodDoubling,
     NeimarkSacker,
     Grazing,
+    /// det(P' - I) changes sign without a fold: another branch crosses this one (on a
+    /// branch of period 2k, the period-k branch at its period doubling; else a
+    /// symmetry-breaking pitchfork of the two helices).
+    BranchPoint,
 }
 
 /// A bifurcation met between two points of a branch.
@@ -51,6 +55,7 @@ pub struct Branch {
 struct Tests {
     fold: f64,
     doubling: f64,
+    branching: f64,
     unstable: usize,
     sequence: Vec<(usize, ContactMode, ContactMode)>,
 }
@@ -61,6 +66,7 @@ fn tests(p: &Point) -> Tests {
     Tests {
         fold: p.tangent[n],
         doubling: doubling_test(p),
+        branching: branching_test(p),
         unstable: p
             .orbit
             .multipliers
@@ -81,6 +87,12 @@ fn tests(p: &Point) -> Tests {
 fn doubling_test(p: &Point) -> f64 {
     let m = &p.orbit.monodromy;
     (m + DMatrix::identity(m.nrows(), m.ncols())).determinant()
+}
+
+/// det(M - I) = prod (mu_i - 1): changes sign where a real multiplier crosses +1.
+fn branching_test(p: &Point) -> f64 {
+    let m = &p.orbit.monodromy;
+    (m - DMatrix::identity(m.nrows(), m.ncols())).determinant()
 }
 
 fn fold_test(p: &Point) -> f64 {
@@ -138,7 +150,30 @@ impl Continuation {
                 continue;
             }
             let found = self.detect(last, &next, ds, period, branch.points.len());
+            // A branch of period 2k that comes back to the branch of period k (at a
+            // period doubling) would go on along the same orbits shifted by k periods,
+            // or along the period-k branch itself: it stops there. Back on it: the
+            // located branch point is k-periodic (to its location's accuracy), or the
+            // new point is (to Newton's).
+            let returned = found
+                .iter()
+                .filter(|f| f.kind == BifurcationKind::BranchPoint && period % 2 == 0)
+                .find(|f| {
+                    f.point
+                        .as_ref()
+                        .is_some_and(|p| self.is_periodic(p, period / 2, 1e-4))
+                        || self.is_periodic(&next, period / 2, 1e-6)
+                })
+                .map(|f| f.speed);
             branch.bifurcations.extend(found);
+            if let Some(speed) = returned {
+                branch.end = format!(
+                    "back on the period-{} branch at {:.3} rpm",
+                    period / 2,
+                    speed / SPEED_UNIT * 1000.0
+                );
+                break;
+            }
             let speed = next.speed;
             branch.points.push(next);
             if !(s.from..=s.to).contains(&speed) {
@@ -195,6 +230,15 @@ impl Continuation {
                 ta.doubling,
                 tb.doubling,
                 Some(Complex::new(-1.0, 0.0)),
+            ));
+        }
+        if !fold && ta.branching.signum() != tb.branching.signum() {
+            found.push(located(
+                BifurcationKind::BranchPoint,
+                branching_test,
+                ta.branching,
+                tb.branching,
+                Some(Complex::new(1.0, 0.0)),
             ));
         }
         let crossing = critical(b, None);
@@ -255,6 +299,20 @@ impl Continuation {
         best
     }
 
+    /// Whether the orbit of point `p` is already periodic over `period` mesh periods
+    /// (to `tolerance` in the state scales).
+    pub fn is_periodic(&self, p: &Point, period: usize, tolerance: f64) -> bool {
+        let image = self.model(p.speed / SPEED_UNIT).and_then(|model| {
+            super::shooting::Shooting::with_coordinates(
+                &model,
+                self.torques,
+                self.coordinates.clone(),
+            )
+            .image(&p.orbit.coordinates, period)
+        });
+        image.is_ok_and(|i| (i - &p.orbit.coordinates).amax() <= tolerance)
+    }
+
     /// The first point of the period-2k branch born at the period doubling `at` (a point
     /// of the period-k branch): along the null vector v of M + I, on the hyperplane
     /// normal to (v, 0) a step `ds` away, and not an orbit of period k.
@@ -272,18 +330,8 @@ impl Continuation {
         for ds in [0.05, 0.02, 0.1, 0.2] {
             let predicted = at.unknowns() + &direction * ds;
             match self.correct(&predicted, &direction, 2 * period) {
-                Ok(p) => {
-                    let model = self.model(p.speed / SPEED_UNIT)?;
-                    let shooting = super::shooting::Shooting::with_coordinates(
-                        &model,
-                        self.torques,
-                        self.coordinates.clone(),
-                    );
-                    let image = shooting.image(&p.orbit.coordinates, period)?;
-                    if (image - &p.orbit.coordinates).amax() > 1e-6 {
-                        return Ok(p);
-                    }
-                }
+                Ok(p) if !self.is_periodic(&p, period, 1e-6) => return Ok(p),
+                Ok(_) => {}
                 Err(e) => last = e,
             }
         }

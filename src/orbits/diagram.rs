@@ -64,12 +64,14 @@ impl Continuation {
                 continue;
             }
             for at in doublings {
-                // A doubling already met by a branch of twice the period is not started again.
+                // A doubling that a branch of twice the period came back to (its branch
+                // point there) is not started again.
                 let known = branches.iter().any(|b| {
                     b.period == 2 * period
-                        && b.points
-                            .first()
-                            .is_some_and(|p| ((p.speed - at.speed) / SPEED_UNIT).abs() < 1e-3)
+                        && b.bifurcations.iter().any(|f| {
+                            f.kind == BifurcationKind::BranchPoint
+                                && ((f.speed - at.speed) / SPEED_UNIT).abs() < 1e-4
+                        })
                 });
                 if known {
                     continue;

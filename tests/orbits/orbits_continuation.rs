@@ -1,12 +1,14 @@
 //! Pseudo-arclength continuation in speed (`orbits::Continuation`, docs/orbits.md
 //! "Continuation"): the tangent of the linear branch against the derivative of its
-//! harmonic solution, and a fold located where a multiplier is 1.
+//! harmonic solution, a fold located where a multiplier is 1, a period doubling
+//! located where a multiplier is -1 and the period-2 branch born there.
 
 use crate::support::*;
 use double_helical_gear::model::{ContactLaw, Params, Torques};
 use double_helical_gear::orbits::{
     BifurcationKind, Continuation, ContinuationSettings, SPEED_UNIT,
 };
+use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 /// The linear case (K_ma = 0, e_a = 1 um, permanent contact) from 4000 to 4300 rpm:
 /// every point equals the harmonic solution at its speed to 1e-8 (state scales), the
@@ -115,4 +117,89 @@ fn fold_is_located_where_a_multiplier_is_one() {
     let before = &branch.points[fold.after - 1];
     let after = &branch.points[fold.after];
     assert!(before.orbit.mu_max() < 1.0 && after.orbit.mu_max() > 1.0);
+}
+
+/// The paper's case at high speed (the principal parametric resonance of the mesh,
+/// w_h near twice a mesh mode): the period-1 branch from 13200 rpm up loses stability
+/// at a period doubling near 13332 rpm, located where det(M + I) vanishes; there a
+/// multiplier, computed independently, is -1 to 1e-4. The period-2 branch started there
+/// (`doubled`) consists of orbits of period 2 that are not of period 1: simulated
+/// afresh with `Simulation` over two mesh periods they return to 1e-8 of the state
+/// scales, over one they do not (by more than 1e-3).
+#[test]
+fn period_doubling_is_located_and_switched() {
+    let rpm = RPM;
+    let settings = ContinuationSettings {
+        from: 13200.0 * rpm,
+        to: 13380.0 * rpm,
+        max_points: 40,
+        ..ContinuationSettings::default()
+    };
+    let torques = Torques::default();
+    let base = paper(13200.0, ContactLaw::Paper);
+    let continuation = Continuation::new(base.clone(), torques, settings).unwrap();
+    let guess = continuation.settled(13200.0 * rpm).unwrap();
+    let first = continuation
+        .first_point(&guess, 13200.0 * rpm, 1, true)
+        .unwrap();
+    let branch = continuation.follow(first, 1);
+    let pd = branch
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
+        .expect("a period doubling");
+    let point = pd.point.as_ref().expect("located");
+    let nearest = point
+        .orbit
+        .multipliers
+        .iter()
+        .map(|m| (m + nalgebra::Complex::new(1.0, 0.0)).norm())
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "period doubling at {:.4} rpm: |mu + 1| = {nearest:.2e}",
+        pd.speed / rpm
+    );
+    assert!((pd.speed / rpm - 13332.0).abs() < 1.0, "{}", pd.speed / rpm);
+    assert!(nearest < 1e-4, "{nearest:e}");
+    assert!(branch.points[pd.after - 1].orbit.mu_max() < 1.0);
+    assert!(branch.points[pd.after].orbit.mu_max() > 1.0);
+
+    let start = continuation.doubled(point, 1).unwrap();
+    let doubled = continuation.follow(start, 2);
+    assert!(doubled.points.len() >= 3, "{}", doubled.end);
+    for p in doubled.points.iter().take(4) {
+        let params = Params {
+            speed: p.speed,
+            ..base.clone()
+        };
+        let period = 2.0 * std::f64::consts::PI / (params.z_p as f64 * p.speed);
+        let gap = |periods: usize| {
+            let options = SolverOptions {
+                rtol: 1e-12,
+                ..SolverOptions::default()
+            };
+            let mut sim =
+                Simulation::from_state(params.clone(), options, torques, 0.0, p.orbit.start)
+                    .unwrap();
+            let t = periods as f64 * period;
+            sim.advance_to(t).unwrap();
+            let end = sim.state();
+            let c = &continuation.coordinates;
+            let (r0, r1) = (c.rigid_rolling(p.speed, 0.0), c.rigid_rolling(p.speed, t));
+            let scale = continuation
+                .model(p.speed / SPEED_UNIT)
+                .unwrap()
+                .state_scales();
+            (0..end.len())
+                .map(|k| ((end[k] - r1[k]) - (p.orbit.start[k] - r0[k])).abs() / scale[k])
+                .fold(0.0, f64::max)
+        };
+        let (one, two) = (gap(1), gap(2));
+        println!(
+            "period-2 orbit at {:.3} rpm: mu_max {:.4}, gap after 1 period {one:.2e}, after 2 {two:.2e}",
+            p.speed / rpm,
+            p.orbit.mu_max()
+        );
+        assert!(two < 1e-8 && one > 1e-3, "{one:e} {two:e}");
+    }
 }
