@@ -49,6 +49,8 @@ pub struct Branch {
     pub bifurcations: Vec<Bifurcation>,
     /// Why the continuation stopped.
     pub end: String,
+    /// The speed (rad/s) where a branch of period 2k came back to the period-k branch.
+    pub returned: Option<f64>,
 }
 
 /// The test functions at a point.
@@ -123,6 +125,7 @@ impl Continuation {
             points: vec![start],
             bifurcations: Vec::new(),
             end: format!("{} points", s.max_points),
+            returned: None,
         };
         let mut ds = s.ds;
         while branch.points.len() < s.max_points {
@@ -151,27 +154,26 @@ impl Continuation {
             }
             let found = self.detect(last, &next, ds, period, branch.points.len());
             // A branch of period 2k that comes back to the branch of period k (at a
-            // period doubling) would go on along the same orbits shifted by k periods,
-            // or along the period-k branch itself: it stops there. Back on it: the
-            // located branch point is k-periodic (to its location's accuracy), or the
-            // new point is (to Newton's).
-            let returned = found
+            // period doubling) would go on along its own orbits shifted by k periods,
+            // or along the period-k branch itself: it stops at the first point that is
+            // an orbit of period k (to 1e-6; where a grazing hides the branch point, the
+            // sign test alone would miss it).
+            let returned = period % 2 == 0 && self.is_periodic(&next, period / 2, 1e-6);
+            let at = found
                 .iter()
-                .filter(|f| f.kind == BifurcationKind::BranchPoint && period % 2 == 0)
-                .find(|f| {
-                    f.point
-                        .as_ref()
-                        .is_some_and(|p| self.is_periodic(p, period / 2, 1e-4))
-                        || self.is_periodic(&next, period / 2, 1e-6)
-                })
-                .map(|f| f.speed);
+                .filter(|f| f.kind == BifurcationKind::BranchPoint)
+                .map(|f| f.speed)
+                .next()
+                .unwrap_or(next.speed);
             branch.bifurcations.extend(found);
-            if let Some(speed) = returned {
+            if returned {
+                branch.returned = Some(at);
                 branch.end = format!(
                     "back on the period-{} branch at {:.3} rpm",
                     period / 2,
-                    speed / SPEED_UNIT * 1000.0
+                    at / SPEED_UNIT * 1000.0
                 );
+                branch.points.push(next);
                 break;
             }
             let speed = next.speed;
@@ -232,7 +234,10 @@ impl Continuation {
                 Some(Complex::new(-1.0, 0.0)),
             ));
         }
-        if !fold && ta.branching.signum() != tb.branching.signum() {
+        // At a grazing the multipliers jump (the flow is not smooth there): a sign
+        // change of det(P' - I) across one is the grazing's, not a branch point.
+        let smooth = ta.sequence == tb.sequence;
+        if !fold && smooth && ta.branching.signum() != tb.branching.signum() {
             found.push(located(
                 BifurcationKind::BranchPoint,
                 branching_test,

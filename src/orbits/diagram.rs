@@ -63,22 +63,26 @@ impl Continuation {
             if 2 * period > max_period {
                 continue;
             }
-            for at in doublings {
-                // A doubling that a branch of twice the period came back to (its branch
-                // point there) is not started again.
-                let known = branches.iter().any(|b| {
-                    b.period == 2 * period
-                        && b.bifurcations.iter().any(|f| {
-                            f.kind == BifurcationKind::BranchPoint
-                                && ((f.speed - at.speed) / SPEED_UNIT).abs() < 1e-4
-                        })
-                });
-                if known {
+            // A doubling where a branch of twice the period already came back is not
+            // started again: each return marks the doubling nearest to it.
+            let mut visited = vec![false; doublings.len()];
+            for k in 0..doublings.len() {
+                if visited[k] {
                     continue;
                 }
+                let at = doublings[k].clone();
                 match self.doubled(&at, period) {
                     Ok(start) => {
                         let b = self.follow(start, 2 * period);
+                        if let Some(speed) = b.returned {
+                            let nearest = (0..doublings.len()).min_by(|&i, &j| {
+                                let d = |i: usize| (doublings[i].speed - speed).abs();
+                                d(i).total_cmp(&d(j))
+                            });
+                            if let Some(i) = nearest {
+                                visited[i] = true;
+                            }
+                        }
                         progress(&b);
                         branches.push(b);
                     }
@@ -87,6 +91,7 @@ impl Continuation {
                             period: 2 * period,
                             points: Vec::new(),
                             bifurcations: Vec::new(),
+                            returned: None,
                             end: format!(
                                 "not started at the doubling at {:.1} rpm: {e}",
                                 at.speed / SPEED_UNIT * 1000.0
