@@ -158,7 +158,7 @@ impl Continuation {
             // or along the period-k branch itself: it stops at the first point that is
             // an orbit of period k (to 1e-6; where a grazing hides the branch point, the
             // sign test alone would miss it).
-            let returned = period % 2 == 0 && self.is_periodic(&next, period / 2, 1e-6);
+            let returned = period.is_multiple_of(2) && self.is_periodic(&next, period / 2, 1e-6);
             let at = found
                 .iter()
                 .filter(|f| f.kind == BifurcationKind::BranchPoint)
