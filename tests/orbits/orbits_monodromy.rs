@@ -3,14 +3,18 @@
 //! simulated afresh with `Simulation`.
 
 use crate::support::*;
-use double_helical_gear::model::{ContactLaw, GearModel, Torques, N_STATES};
+use double_helical_gear::model::{ContactLaw, GearModel, MeshStiffness, Params, Torques, N_STATES};
 use double_helical_gear::orbits::{flow, Flow, Matrix, Shooting};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 /// The flow over one mesh period along the period-1 orbit at `rpm` under `law` (shot
 /// from a settled state), with the model it was computed for and the orbit's start.
 fn one_period(rpm: f64, law: ContactLaw, rtol: f64) -> (GearModel, f64, [f64; N_STATES], Flow) {
-    let p = paper(rpm, law);
+    orbit_period(paper(rpm, law), rtol)
+}
+
+/// `one_period` for any parameters.
+fn orbit_period(p: Params, rtol: f64) -> (GearModel, f64, [f64; N_STATES], Flow) {
     let torques = Torques::default();
     let (_, guess) = settled(&p, torques, 200);
     let model = GearModel::loaded(p, Some(torques.motor)).unwrap();
@@ -24,9 +28,9 @@ fn one_period(rpm: f64, law: ContactLaw, rtol: f64) -> (GearModel, f64, [f64; N_
 }
 
 /// det(monodromy) = exp(int tr J dt) prod det S_k over one mesh period of a period-1
-/// orbit with contact loss, for every contact law, at rtol 1e-12 (measured about 8e-11; the residual
-/// falls with rtol: 8e-9 at 1e-10). `noTension`'s releases have det S != 1 (the
-/// Kelvin-Voigt force's rate changes with the field), the thresholds det S = 1.
+/// orbit with contact loss, for every contact law, at rtol 1e-12 (measured about 8e-11;
+/// the residual falls with rtol: 8e-9 at 1e-10); every det S = 1 (docs/orbits.md
+/// section 4), and S != I at the force's jumps.
 #[test]
 fn liouville_with_saltations() {
     for rpm in [4750.0, 6700.0, 7500.0] {
@@ -71,19 +75,40 @@ fn liouville_with_saltations() {
 }
 
 /// The monodromy against central differences of the map y(t) -> y(t + T), each
-/// perturbed start simulated afresh with `Simulation` at rtol 1e-12, on three
-/// period-1 orbits with contact loss (one per law): in the state scales
-/// (D^-1 M D), max |M - M_fd| <= 1e-5 max |M| (measured 3e-7 to 9e-7 of max |M| = 6 to 9;
-/// without the saltations the product of the transfer matrices misses by 0.2 to 0.6
+/// perturbed start simulated afresh with `Simulation` at rtol 1e-12, on five period-1
+/// orbits with contact loss: one per law with symmetric helices (their switches in
+/// simultaneous pairs), and `noTension` with half-pitch stagger and a transmission error
+/// (one helix switching alone), under `given` and `iso6336`. In the state scales
+/// (D^-1 M D), max |M - M_fd| <= 1e-5 max |M| (measured 3e-7 to 9e-7 of max |M| = 6 to
+/// 9; without the saltations the product of the transfer matrices misses by 0.17 to 0.6
 /// under `kelvinVoigt` and `noTension`).
 #[test]
 fn monodromy_against_finite_differences() {
-    for (rpm, law) in [
-        (6700.0, ContactLaw::Paper),
-        (4750.0, ContactLaw::KelvinVoigt),
-        (7500.0, ContactLaw::NoTension),
+    // Half-pitch stagger with a transmission error: the helices switch at different
+    // instants; under `iso6336` the contact force's time derivative is the series'.
+    let staggered = |law, stiffness| Params {
+        phi_k_r: std::f64::consts::PI,
+        e_a_l: 2e-6,
+        mesh_stiffness: stiffness,
+        ..paper(6700.0, law)
+    };
+    for (name, p) in [
+        ("6700 rpm", paper(6700.0, ContactLaw::Paper)),
+        ("4750 rpm", paper(4750.0, ContactLaw::KelvinVoigt)),
+        ("7500 rpm", paper(7500.0, ContactLaw::NoTension)),
+        (
+            "staggered",
+            staggered(ContactLaw::NoTension, MeshStiffness::Given),
+        ),
+        (
+            "staggered iso6336",
+            staggered(ContactLaw::NoTension, MeshStiffness::Iso6336),
+        ),
     ] {
-        let (model, t, y, f) = one_period(rpm, law, 1e-12);
+        let law = p.contact_law;
+        let rpm = name;
+        let (model, t, y, f) = orbit_period(p, 1e-12);
+        assert!(!f.switches.is_empty(), "{name}: contact loss expected");
         let torques = Torques::default();
         let period = 2.0 * std::f64::consts::PI / model.geometry().w_h;
         let scale = model.state_scales();
@@ -119,7 +144,7 @@ fn monodromy_against_finite_differences() {
             }
         }
         println!(
-            "{rpm} rpm {law:?}: {} switches, max |M - M_fd| = {worst:.2e} of max |M| = {largest:.3} \
+            "{rpm} {law:?}: {} switches, max |M - M_fd| = {worst:.2e} of max |M| = {largest:.3} \
              (without the saltations {without:.2e})",
             f.switches.len()
         );
