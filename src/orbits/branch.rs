@@ -54,13 +54,16 @@ pub struct Branch {
 }
 
 /// The test functions at a point.
-struct Tests {
+pub(super) struct Tests {
     fold: f64,
     doubling: f64,
     branching: f64,
     unstable: usize,
-    sequence: Vec<(usize, ContactMode, ContactMode)>,
+    sequence: Sequence,
 }
+
+/// The switches over an orbit: (helix, from, to) in time order.
+pub(super) type Sequence = Vec<(usize, ContactMode, ContactMode)>;
 
 fn tests(p: &Point) -> Tests {
     let m = &p.orbit.monodromy;
@@ -75,13 +78,7 @@ fn tests(p: &Point) -> Tests {
             .iter()
             .filter(|m| m.norm() > 1.0)
             .count(),
-        sequence: p
-            .orbit
-            .flow
-            .switches
-            .iter()
-            .map(|s| (s.helix, s.from, s.to))
-            .collect(),
+        sequence: super::locate::sequence(p),
     }
 }
 
@@ -95,6 +92,17 @@ fn doubling_test(p: &Point) -> f64 {
 fn branching_test(p: &Point) -> f64 {
     let m = &p.orbit.monodromy;
     (m - DMatrix::identity(m.nrows(), m.ncols())).determinant()
+}
+
+/// |mu| - 1 of the complex multiplier nearest the unit circle (1 without one).
+fn torus_test(p: &Point) -> f64 {
+    p.orbit
+        .multipliers
+        .iter()
+        .filter(|m| m.im.abs() > 1e-9)
+        .map(|m| m.norm() - 1.0)
+        .min_by(|x, y| x.abs().total_cmp(&y.abs()))
+        .unwrap_or(1.0)
 }
 
 fn fold_test(p: &Point) -> f64 {
@@ -247,61 +255,38 @@ impl Continuation {
             ));
         }
         let crossing = critical(b, None);
-        if !fold && !doubling && ta.unstable.abs_diff(tb.unstable) == 2 && crossing.im.abs() > 1e-9
-        {
-            found.push(Bifurcation {
-                kind: BifurcationKind::NeimarkSacker,
-                speed: middle,
-                point: None,
-                multiplier: crossing,
-                after,
-            });
+        let complex_pair = ta.unstable.abs_diff(tb.unstable) == 2 && crossing.im.abs() > 1e-9;
+        if !fold && !doubling && smooth && complex_pair {
+            let mut ns = located(
+                BifurcationKind::NeimarkSacker,
+                torus_test,
+                torus_test(a),
+                torus_test(b),
+                None,
+            );
+            // The nearest complex pair may change between the points: a location that
+            // does not end on the unit circle is dropped.
+            if ns
+                .point
+                .as_ref()
+                .is_some_and(|p| torus_test(p).abs() > 1e-6)
+            {
+                ns.point = None;
+                ns.speed = middle;
+            }
+            found.push(ns);
         }
-        if ta.sequence != tb.sequence {
+        if !smooth {
+            let point = self.locate_grazing(a, ds, &ta.sequence, period);
             found.push(Bifurcation {
                 kind: BifurcationKind::Grazing,
-                speed: middle,
-                point: None,
-                multiplier: crossing,
+                speed: point.as_ref().map_or(middle, |p| p.speed),
+                multiplier: critical(point.as_ref().unwrap_or(b), None),
+                point,
                 after,
             });
         }
         found
-    }
-
-    /// Regula falsi (Illinois) on the arclength from `a` for a zero of `test`, which is
-    /// `ga` at `a` and `gb` at the step `ds`; `None` if a corrector fails.
-    fn locate(
-        &self,
-        a: &Point,
-        ds: f64,
-        ga: f64,
-        gb: f64,
-        test: fn(&Point) -> f64,
-        period: usize,
-    ) -> Option<Point> {
-        let u = a.unknowns();
-        let (mut lo, mut glo, mut hi, mut ghi) = (0.0, ga, ds, gb);
-        let mut best: Option<Point> = None;
-        for _ in 0..10 {
-            let x = hi - ghi * (hi - lo) / (ghi - glo);
-            let p = self
-                .correct(&(&u + &a.tangent * x), &a.tangent, period)
-                .ok()?;
-            let g = test(&p);
-            if g.signum() == glo.signum() {
-                (lo, glo) = (x, g);
-                ghi *= 0.5;
-            } else {
-                (hi, ghi) = (x, g);
-                glo *= 0.5;
-            }
-            best = Some(p);
-            if (hi - lo).abs() <= 1e-7 * ds.abs().max(1e-12) {
-                break;
-            }
-        }
-        best
     }
 
     /// Whether the orbit of point `p` is already periodic over `period` mesh periods

@@ -12,6 +12,7 @@ mod branch;
 mod continuation;
 mod diagram;
 mod flow;
+mod locate;
 mod saltation;
 mod shooting;
 mod variational;

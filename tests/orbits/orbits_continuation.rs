@@ -203,3 +203,77 @@ fn period_doubling_is_located_and_switched() {
         assert!(two < 1e-8 && one > 1e-3, "{one:e} {two:e}");
     }
 }
+
+/// The paper's case from 4500 to 4800 rpm: the resonance's hysteresis loop, with two
+/// folds (near 4746 and 4515 rpm) and, on its unstable part, two Neimark-Sacker points
+/// located where a complex pair of multipliers is on the unit circle to 1e-6
+/// (independently of the test that located them: its modulus, recomputed); the grazing
+/// where contact loss begins is located by bisection, its two sides with different
+/// sequences of switches.
+#[test]
+fn neimark_sacker_points_and_grazing_are_located() {
+    let rpm = RPM;
+    let settings = ContinuationSettings {
+        from: 4500.0 * rpm,
+        to: 4800.0 * rpm,
+        max_points: 120,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(
+        paper(4500.0, ContactLaw::Paper),
+        Torques::default(),
+        settings,
+    )
+    .unwrap();
+    let guess = continuation.settled(4500.0 * rpm).unwrap();
+    let first = continuation
+        .first_point(&guess, 4500.0 * rpm, 1, true)
+        .unwrap();
+    let branch = continuation.follow(first, 1);
+    let of = |kind| {
+        branch
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == kind)
+            .collect::<Vec<_>>()
+    };
+    let folds = of(BifurcationKind::Fold);
+    let tori = of(BifurcationKind::NeimarkSacker);
+    let grazings = of(BifurcationKind::Grazing);
+    println!(
+        "folds {:?}, Neimark-Sacker {:?}, grazings {:?}; {}",
+        folds.iter().map(|b| b.speed / rpm).collect::<Vec<_>>(),
+        tori.iter()
+            .map(|b| (b.speed / rpm, b.multiplier.norm()))
+            .collect::<Vec<_>>(),
+        grazings.iter().map(|b| b.speed / rpm).collect::<Vec<_>>(),
+        branch.end
+    );
+    assert_eq!(folds.len(), 2);
+    assert_eq!(tori.len(), 2);
+    for ns in tori {
+        let p = ns.point.as_ref().expect("located");
+        let on_circle = p
+            .orbit
+            .multipliers
+            .iter()
+            .filter(|m| m.im.abs() > 1e-6)
+            .map(|m| (m.norm() - 1.0).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(on_circle < 1e-6, "{on_circle:e}");
+        assert!((4520.0..4550.0).contains(&(ns.speed / rpm)));
+    }
+    let first_grazing = grazings.first().expect("a grazing");
+    let p = first_grazing.point.as_ref().expect("located");
+    let before = &branch.points[first_grazing.after - 1];
+    assert!(
+        p.orbit.flow.switches.len() != before.orbit.flow.switches.len()
+            || p.orbit
+                .flow
+                .switches
+                .iter()
+                .zip(&before.orbit.flow.switches)
+                .any(|(x, y)| (x.helix, x.from, x.to) != (y.helix, y.from, y.to))
+    );
+    assert!(p.speed >= before.speed.min(branch.points[first_grazing.after].speed));
+}
