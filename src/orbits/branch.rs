@@ -181,7 +181,7 @@ impl Continuation {
                     period / 2,
                     at / SPEED_UNIT * 1000.0
                 );
-                branch.points.push(next);
+                // Not kept: an orbit of period k is no point of this branch.
                 break;
             }
             let speed = next.speed;
