@@ -3,6 +3,7 @@
 //! bifurcations marked.
 
 use crate::output::Row;
+use crate::Param;
 use double_helical_gear::orbits::{BifurcationKind, Branch, SPEED_UNIT};
 use plotters::prelude::*;
 use std::error::Error;
@@ -26,7 +27,13 @@ pub fn frequency_response(
     path: &Path,
     rows: &[Row],
     branches: &[Branch],
+    param: Param,
 ) -> Result<(), Box<dyn Error>> {
+    // The abscissa: the speed (rpm) or the torque level.
+    let x_of = |r: &Row| match param {
+        Param::Speed => r.speed_rpm,
+        Param::Torque => r.torque_level,
+    };
     let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
     root.fill(&WHITE)?;
     let (x0, x1) = rows
@@ -38,7 +45,10 @@ pub fn frequency_response(
     let (x0, x1) = if x0 < x1 { (x0, x1) } else { (0.0, 1.0) };
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "Periodic orbits: largest dynamic factor against speed",
+            match param {
+                Param::Speed => "Periodic orbits: largest dynamic factor against speed",
+                Param::Torque => "Periodic orbits: largest dynamic factor against torque level",
+            },
             (FONT, 24).into_font(),
         )
         .margin(14)
@@ -47,7 +57,10 @@ pub fn frequency_response(
         .build_cartesian_2d(x0..x1, 0.0..y1)?;
     chart
         .configure_mesh()
-        .x_desc("pinion speed (rpm)")
+        .x_desc(match param {
+            Param::Speed => "pinion speed (rpm)",
+            Param::Torque => "torque level (factor on both torques)",
+        })
         .y_desc("max K_v over the orbit")
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
@@ -57,7 +70,7 @@ pub fn frequency_response(
         let points: Vec<_> = rows.iter().filter(|r| r.branch == b).collect();
         chart
             .draw_series(LineSeries::new(
-                points.iter().map(|r| (r.speed_rpm, r.kv_max)),
+                points.iter().map(|r| (x_of(r), r.kv_max)),
                 colour.stroke_width(1),
             ))?
             .label(format!("branch {b}, period {}", branch.period))
@@ -68,13 +81,16 @@ pub fn frequency_response(
             } else {
                 colour.stroke_width(1)
             };
-            Circle::new((r.speed_rpm, r.kv_max), 3, style)
+            Circle::new((x_of(r), r.kv_max), 3, style)
         }))?;
         for f in &branch.bifurcations {
             let kv = points
                 .get(f.after.min(points.len().saturating_sub(1)))
                 .map_or(0.0, |r| r.kv_max);
-            let speed = f.speed / SPEED_UNIT * 1000.0;
+            let x = match param {
+                Param::Speed => f.speed / SPEED_UNIT * 1000.0,
+                Param::Torque => f.value,
+            };
             let mark = match f.kind {
                 BifurcationKind::Fold => "F",
                 BifurcationKind::PeriodDoubling => "PD",
@@ -84,7 +100,7 @@ pub fn frequency_response(
             };
             chart.draw_series([Text::new(
                 mark.to_string(),
-                (speed, kv),
+                (x, kv),
                 (FONT, 15).into_font().color(&BLACK),
             )])?;
         }

@@ -2,18 +2,21 @@
 //!
 //!     cargo run --release --example orbits -- [--from 3000 --to 9000 --torque 1
 //!         --law paper --max-period 4 --out results/orbits]
+//!     cargo run --release --example orbits -- --param torque --speed 6700
+//!         [--from 0.05 --to 1]
 //!
 //! Under `meshPhase = time`, the period-1 branch from `--from` (started on the orbit a
-//! simulation settles on), continued by pseudo-arclength in speed, and the branches of
-//! period 2, 4, ... born at its period doublings. Writes to `--out`: `branches.csv`
-//! (one row per point), `bifurcations.json`, `frequency_response.png`.
+//! simulation settles on), continued by pseudo-arclength in speed (or in the torque
+//! level at `--speed`), and the branches of period 2, 4, ... born at its period
+//! doublings. Writes to `--out`: `branches.csv` (one row per point),
+//! `bifurcations.json`, `frequency_response.png`.
 
 mod figure;
 mod output;
 
 use clap::{Parser, ValueEnum};
 use double_helical_gear::model::{ContactLaw, MeshPhase, Params, Torques};
-use double_helical_gear::orbits::{Continuation, ContinuationSettings, SPEED_UNIT};
+use double_helical_gear::orbits::{Continuation, ContinuationSettings};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,18 +27,32 @@ enum Law {
     NoTension,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Param {
+    Speed,
+    Torque,
+}
+
 #[derive(Parser, Debug)]
 #[command(about = "Periodic orbits in speed, their Floquet multipliers and bifurcations")]
 struct Args {
-    /// Lower end of the speed range (rpm): the period-1 branch starts here.
-    #[arg(long, default_value_t = 3000.0)]
-    from: f64,
-    /// Upper end of the speed range (rpm).
-    #[arg(long, default_value_t = 9000.0)]
-    to: f64,
-    /// Torque level: both torques times this factor of the paper's (300 N m, 900 N m).
+    /// The continuation parameter: the speed, or the torque level at `--speed`.
+    #[arg(long, value_enum, default_value_t = Param::Speed)]
+    param: Param,
+    /// Lower end of the range (rpm, default 3000; torque level, default 0.05): the
+    /// period-1 branch starts here.
+    #[arg(long)]
+    from: Option<f64>,
+    /// Upper end of the range (rpm, default 9000; torque level, default 1).
+    #[arg(long)]
+    to: Option<f64>,
+    /// Torque level: both torques times this factor of the paper's (300 N m, 900 N m);
+    /// under `--param torque` the level 1 of the continuation.
     #[arg(long, default_value_t = 1.0)]
     torque: f64,
+    /// The speed (rpm) of a continuation in the torque level.
+    #[arg(long, default_value_t = 5000.0)]
+    speed: f64,
     #[arg(long, value_enum, default_value_t = Law::Paper)]
     law: Law,
     /// Largest period (in mesh periods) of the branches followed.
@@ -56,8 +73,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Law::KelvinVoigt => ContactLaw::KelvinVoigt,
         Law::NoTension => ContactLaw::NoTension,
     };
+    let (from, to) = match args.param {
+        Param::Speed => (args.from.unwrap_or(3000.0), args.to.unwrap_or(9000.0)),
+        Param::Torque => (args.from.unwrap_or(0.05), args.to.unwrap_or(1.0)),
+    };
+    let unit = match args.param {
+        Param::Speed => rpm,
+        Param::Torque => 1.0,
+    };
     let base = Params {
-        speed: args.from * rpm,
+        speed: match args.param {
+            Param::Speed => from * rpm,
+            Param::Torque => args.speed * rpm,
+        },
         mesh_phase: MeshPhase::Time,
         contact_law: law,
         ..Params::default()
@@ -68,22 +96,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         load: paper.load * args.torque,
     };
     let settings = ContinuationSettings {
-        from: args.from * rpm,
-        to: args.to * rpm,
+        from: from * unit,
+        to: to * unit,
         max_points: args.max_points,
         ..ContinuationSettings::default()
     };
     let started = Instant::now();
-    let continuation = Continuation::new(base.clone(), torques, settings)?;
+    let mut continuation = Continuation::new(base.clone(), torques, settings)?;
+    if args.param == Param::Torque {
+        continuation = continuation.in_torque_level();
+    }
+    let c = &continuation;
     let branches = continuation.diagram(args.max_period, &mut |b| {
-        let speeds = b.points.iter().map(|p| p.speed / SPEED_UNIT * 1000.0);
-        let (lo, hi) = speeds.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, c), s| {
+        let values = b.points.iter().map(|p| c.value(p));
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, c), s| {
             (a.min(s), c.max(s))
         });
         eprintln!(
-            "period {}: {} points, {lo:.1} to {hi:.1} rpm, {} bifurcations; {} ({:.1} s)",
+            "period {}: {} points, {} to {}, {} bifurcations; {} ({:.1} s)",
             b.period,
             b.points.len(),
+            c.describe(lo),
+            c.describe(hi),
             b.bifurcations.len(),
             b.end,
             started.elapsed().as_secs_f64()
@@ -94,7 +128,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     output::write_csv(&args.out.join("branches.csv"), &rows)?;
     output::write_json(&args.out.join("bifurcations.json"), &branches, &args)?;
     figure::register_fonts()?;
-    figure::frequency_response(&args.out.join("frequency_response.png"), &rows, &branches)?;
+    figure::frequency_response(
+        &args.out.join("frequency_response.png"),
+        &rows,
+        &branches,
+        args.param,
+    )?;
     println!(
         "{}",
         serde_json::json!({

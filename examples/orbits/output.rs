@@ -15,6 +15,8 @@ pub struct Row {
     pub branch: usize,
     pub period: usize,
     pub speed_rpm: f64,
+    /// The factor on the level-1 torques.
+    pub torque_level: f64,
     pub stable: bool,
     pub mu_max: f64,
     /// Largest dynamic factor of either helix over the orbit, and the extremes of the
@@ -41,7 +43,11 @@ pub fn rows(
                 rtol: 1e-9,
                 ..SolverOptions::default()
             };
-            let mut sim = Simulation::from_state(params, options, torques, 0.0, p.orbit.start)?;
+            let at = Torques {
+                motor: torques.motor * p.level,
+                load: torques.load * p.level,
+            };
+            let mut sim = Simulation::from_state(params, options, at, 0.0, p.orbit.start)?;
             let period = 2.0 * std::f64::consts::PI / sim.geometry().w_h;
             let (mut kv, mut lo, mut hi) = (0.0f64, f64::INFINITY, f64::NEG_INFINITY);
             let n = SAMPLES * branch.period;
@@ -57,6 +63,7 @@ pub fn rows(
                 branch: b,
                 period: branch.period,
                 speed_rpm: p.speed / SPEED_UNIT * 1000.0,
+                torque_level: p.level,
                 stable: p.orbit.mu_max() < 1.0,
                 mu_max: p.orbit.mu_max(),
                 kv_max: kv,
@@ -78,7 +85,7 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     for k in 1..=N_STATES {
         write!(f, ",x0_{k}")?;
     }
-    writeln!(f)?;
+    writeln!(f, ",torque_level")?;
     for r in rows {
         write!(
             f,
@@ -95,7 +102,7 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         for x in r.x0 {
             write!(f, ",{x:.12e}")?;
         }
-        writeln!(f)?;
+        writeln!(f, ",{:.9}", r.torque_level)?;
     }
     Ok(())
 }
@@ -115,6 +122,8 @@ pub fn write_json(
                     "period": branch.period,
                     "kind": f.kind,
                     "speed_rpm": f.speed / SPEED_UNIT * 1000.0,
+                    "torque_level": f.point.as_ref().map_or(f64::NAN, |p| p.level),
+                    "value": f.value,
                     "located": f.point.is_some(),
                     "multiplier": [f.multiplier.re, f.multiplier.im],
                     "after_point": f.after,

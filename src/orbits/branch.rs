@@ -6,7 +6,7 @@
 //! are located by regula falsi on the arclength; at a period doubling the branch of
 //! period 2k starts along the null vector of M + I.
 
-use super::continuation::{Continuation, Point, SPEED_UNIT};
+use super::continuation::{Continuation, Point};
 use super::OrbitError;
 use crate::model::ContactMode;
 use nalgebra::{Complex, DMatrix, DVector};
@@ -31,7 +31,10 @@ pub enum BifurcationKind {
 #[derive(Clone, Debug)]
 pub struct Bifurcation {
     pub kind: BifurcationKind,
-    /// Speed (rad/s): of the located point, else the mean of the two points around it.
+    /// The parameter's value (rad/s or the torque level): of the located point, else
+    /// the mean of the two points around it.
+    pub value: f64,
+    /// The speed there (rad/s; the fixed one of a torque-level continuation).
     pub speed: f64,
     /// The located point (folds and period doublings), else `None`.
     pub point: Option<Point>,
@@ -49,7 +52,8 @@ pub struct Branch {
     pub bifurcations: Vec<Bifurcation>,
     /// Why the continuation stopped.
     pub end: String,
-    /// The speed (rad/s) where a branch of period 2k came back to the period-k branch.
+    /// The parameter's value where a branch of period 2k came back to the period-k
+    /// branch.
     pub returned: Option<f64>,
 }
 
@@ -125,7 +129,7 @@ fn critical(p: &Point, target: Option<Complex<f64>>) -> Complex<f64> {
 
 impl Continuation {
     /// Follows the branch of period `period` from `start` along its tangent until it
-    /// leaves the speed range, the step falls below `ds_min` or `max_points` are reached.
+    /// leaves the parameter's range, the step falls below `ds_min` or `max_points` are reached.
     pub fn follow(&self, start: Point, period: usize) -> Branch {
         let s = &self.settings;
         let mut branch = Branch {
@@ -145,9 +149,9 @@ impl Continuation {
                     ds *= 0.5;
                     if ds < s.ds_min {
                         branch.end = format!(
-                            "step below {} at {:.1} rpm: {e}",
+                            "step below {} at {}: {e}",
                             s.ds_min,
-                            last.speed / SPEED_UNIT * 1000.0
+                            self.describe(self.value(last))
                         );
                         break;
                     }
@@ -170,27 +174,24 @@ impl Continuation {
             let at = found
                 .iter()
                 .filter(|f| f.kind == BifurcationKind::BranchPoint)
-                .map(|f| f.speed)
+                .map(|f| f.value)
                 .next()
-                .unwrap_or(next.speed);
+                .unwrap_or(self.value(&next));
             branch.bifurcations.extend(found);
             if returned {
                 branch.returned = Some(at);
                 branch.end = format!(
-                    "back on the period-{} branch at {:.3} rpm",
+                    "back on the period-{} branch at {}",
                     period / 2,
-                    at / SPEED_UNIT * 1000.0
+                    self.describe(at)
                 );
                 // Not kept: an orbit of period k is no point of this branch.
                 break;
             }
-            let speed = next.speed;
+            let value = self.value(&next);
             branch.points.push(next);
-            if !(s.from..=s.to).contains(&speed) {
-                branch.end = format!(
-                    "left the speed range at {:.1} rpm",
-                    speed / SPEED_UNIT * 1000.0
-                );
+            if !(s.from..=s.to).contains(&value) {
+                branch.end = format!("left the range at {}", self.describe(value));
                 break;
             }
             ds = (ds * 1.5).min(s.ds_max);
@@ -210,13 +211,15 @@ impl Continuation {
     ) -> Vec<Bifurcation> {
         let (ta, tb) = (tests(a), tests(b));
         let mut found = Vec::new();
-        let middle = 0.5 * (a.speed + b.speed);
+        let middle = 0.5 * (self.value(a) + self.value(b));
+        let middle_speed = 0.5 * (a.speed + b.speed);
         let located = |kind, test: fn(&Point) -> f64, ga: f64, gb: f64, target| {
             let point = self.locate(a, ds, ga, gb, test, period);
             let at = point.as_ref().unwrap_or(b);
             Bifurcation {
                 kind,
-                speed: point.as_ref().map_or(middle, |p| p.speed),
+                value: point.as_ref().map_or(middle, |p| self.value(p)),
+                speed: point.as_ref().map_or(middle_speed, |p| p.speed),
                 multiplier: critical(at, target),
                 point,
                 after,
@@ -272,7 +275,8 @@ impl Continuation {
                 .is_some_and(|p| torus_test(p).abs() > 1e-6)
             {
                 ns.point = None;
-                ns.speed = middle;
+                ns.value = middle;
+                ns.speed = middle_speed;
             }
             found.push(ns);
         }
@@ -280,7 +284,8 @@ impl Continuation {
             let point = self.locate_grazing(a, ds, &ta.sequence, period);
             found.push(Bifurcation {
                 kind: BifurcationKind::Grazing,
-                speed: point.as_ref().map_or(middle, |p| p.speed),
+                value: point.as_ref().map_or(middle, |p| self.value(p)),
+                speed: point.as_ref().map_or(middle_speed, |p| p.speed),
                 multiplier: critical(point.as_ref().unwrap_or(b), None),
                 point,
                 after,
@@ -292,13 +297,9 @@ impl Continuation {
     /// Whether the orbit of point `p` is already periodic over `period` mesh periods
     /// (to `tolerance` in the state scales).
     pub fn is_periodic(&self, p: &Point, period: usize, tolerance: f64) -> bool {
-        let image = self.model(p.speed / SPEED_UNIT).and_then(|model| {
-            super::shooting::Shooting::with_coordinates(
-                &model,
-                self.torques,
-                self.coordinates.clone(),
-            )
-            .image(&p.orbit.coordinates, period)
+        let image = self.model(p.coordinate).and_then(|model| {
+            self.shooting(&model, p.coordinate)
+                .image(&p.orbit.coordinates, period)
         });
         image.is_ok_and(|i| (i - &p.orbit.coordinates).amax() <= tolerance)
     }

@@ -1,6 +1,7 @@
-//! Pseudo-arclength continuation of period-k orbits in the pinion speed
-//! (docs/orbits.md, "Continuation"): the unknowns u = (r, s), the vibration
-//! coordinates and the speed in units of 1000 rpm; the equations P(r, s) - r = 0 and
+//! Pseudo-arclength continuation of period-k orbits in the pinion speed or in the
+//! torque level (docs/orbits.md, "Continuation"): the unknowns u = (r, s), the
+//! vibration coordinates and the parameter (the speed in units of 1000 rpm, or the
+//! level, the factor on both torques); the equations P(r, s) - r = 0 and
 //! t . (u - u_pred) = 0, with t the branch's unit tangent. The derivative of P in r is
 //! the monodromy of the variational equations; in s, a central difference of the map
 //! (the speed changes the mesh period, the forcing and the rigid rolling at once).
@@ -13,17 +14,37 @@ use nalgebra::{DMatrix, DVector};
 
 /// The unit of the continuation's speed coordinate s: 1000 rpm, in rad/s.
 pub const SPEED_UNIT: f64 = 1000.0 * std::f64::consts::PI / 30.0;
-/// Half-width of the central difference in s (0.1 rpm).
-const SPEED_STEP: f64 = 1e-4;
+/// Half-width of the central difference in s (0.1 rpm, or 1e-4 of the torques).
+const PARAMETER_STEP: f64 = 1e-4;
+
+/// The parameter a branch is continued in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parameter {
+    /// The pinion speed (the nominal speed, which sets the mesh frequency), rad/s.
+    Speed,
+    /// The factor on both torques (balanced torques stay balanced), at a fixed speed.
+    TorqueLevel,
+}
+
+impl Parameter {
+    /// The parameter's value per unit of the continuation coordinate s.
+    pub fn unit(self) -> f64 {
+        match self {
+            Parameter::Speed => SPEED_UNIT,
+            Parameter::TorqueLevel => 1.0,
+        }
+    }
+}
 
 /// How far and how finely a branch is followed.
 #[derive(Clone, Copy, Debug)]
 pub struct ContinuationSettings {
-    /// The speed range (rad/s): a branch stops when it leaves it.
+    /// The parameter's range (rad/s for the speed, the factor for the torque level): a
+    /// branch stops when it leaves it.
     pub from: f64,
     pub to: f64,
-    /// Arclength steps in (r, s) (r in the state scales, s in 1000 rpm): first, least,
-    /// largest.
+    /// Arclength steps in (r, s) (r in the state scales, s in 1000 rpm or the torque
+    /// level): first, least, largest.
     pub ds: f64,
     pub ds_min: f64,
     pub ds_max: f64,
@@ -51,10 +72,13 @@ impl Default for ContinuationSettings {
     }
 }
 
-/// One point of a branch: its orbit, its speed (rad/s) and the unit tangent (r, s).
+/// One point of a branch: its orbit, its speed (rad/s), its torque level, the
+/// continuation coordinate s and the unit tangent (r, s).
 #[derive(Clone, Debug)]
 pub struct Point {
     pub speed: f64,
+    pub level: f64,
+    pub coordinate: f64,
     pub orbit: Orbit,
     pub tangent: DVector<f64>,
     /// [M - I | P_s] at the point: the corrector's and the tangent's matrix.
@@ -67,18 +91,20 @@ impl Point {
         let n = self.orbit.coordinates.len();
         let mut u = DVector::zeros(n + 1);
         u.rows_mut(0, n).copy_from(&self.orbit.coordinates);
-        u[n] = self.speed / SPEED_UNIT;
+        u[n] = self.coordinate;
         u
     }
 }
 
 /// Period-k orbits of one parameter set under constant torques, as functions of the
-/// speed.
+/// speed or of the torque level.
 #[derive(Clone, Debug)]
 pub struct Continuation {
-    /// The parameters; the speed is the continuation's.
+    /// The parameters (their speed is the fixed one of a torque-level continuation).
     pub base: Params,
+    /// The torques at level 1.
     pub torques: Torques,
+    pub parameter: Parameter,
     pub coordinates: VibrationCoordinates,
     pub settings: ContinuationSettings,
 }
@@ -95,22 +121,76 @@ impl Continuation {
             coordinates: VibrationCoordinates::new(&model)?,
             base,
             torques,
+            parameter: Parameter::Speed,
             settings,
         })
     }
 
-    /// The model at speed coordinate `s`.
+    /// The same in the torque level at the speed of `base`.
+    pub fn in_torque_level(mut self) -> Self {
+        self.parameter = Parameter::TorqueLevel;
+        self
+    }
+
+    /// The parameters and the torques at coordinate `s`.
+    pub fn at(&self, s: f64) -> (Params, Torques) {
+        match self.parameter {
+            Parameter::Speed => (
+                Params {
+                    speed: s * SPEED_UNIT,
+                    ..self.base.clone()
+                },
+                self.torques,
+            ),
+            Parameter::TorqueLevel => (
+                self.base.clone(),
+                Torques {
+                    motor: self.torques.motor * s,
+                    load: self.torques.load * s,
+                },
+            ),
+        }
+    }
+
+    /// The model at coordinate `s`.
     pub fn model(&self, s: f64) -> Result<GearModel, OrbitError> {
-        let params = Params {
-            speed: s * SPEED_UNIT,
-            ..self.base.clone()
-        };
-        GearModel::loaded(params, Some(self.torques.motor))
+        let (params, torques) = self.at(s);
+        GearModel::loaded(params, Some(torques.motor))
             .map_err(|e| OrbitError::Unsupported(e.to_string()))
     }
 
-    fn shooting<'m>(&self, model: &'m GearModel) -> Shooting<'m> {
-        let mut s = Shooting::with_coordinates(model, self.torques, self.coordinates.clone());
+    /// The parameter's value at a point (rad/s or the level).
+    pub fn value(&self, p: &Point) -> f64 {
+        p.coordinate * self.parameter.unit()
+    }
+
+    /// A parameter value (rad/s or the level) as text.
+    pub fn describe(&self, value: f64) -> String {
+        match self.parameter {
+            Parameter::Speed => format!("{:.3} rpm", value / SPEED_UNIT * 1000.0),
+            Parameter::TorqueLevel => format!("torque level {value:.5}"),
+        }
+    }
+
+    /// The point at coordinate `s` with its orbit, tangent and matrix.
+    fn point(&self, s: f64, orbit: Orbit, tangent: DVector<f64>, jacobian: DMatrix<f64>) -> Point {
+        let (params, _) = self.at(s);
+        Point {
+            speed: params.speed,
+            level: match self.parameter {
+                Parameter::Speed => 1.0,
+                Parameter::TorqueLevel => s,
+            },
+            coordinate: s,
+            orbit,
+            tangent,
+            jacobian,
+        }
+    }
+
+    pub(super) fn shooting<'m>(&self, model: &'m GearModel, s: f64) -> Shooting<'m> {
+        let (_, torques) = self.at(s);
+        let mut s = Shooting::with_coordinates(model, torques, self.coordinates.clone());
         s.rtol = self.settings.rtol;
         s.tolerance = self.settings.tolerance;
         s
@@ -125,12 +205,13 @@ impl Continuation {
         let n = u.len() - 1;
         let (r, s) = (u.rows(0, n).into_owned(), u[n]);
         let model = self.model(s)?;
-        let orbit = self.shooting(&model).map(&r, period)?;
+        let orbit = self.shooting(&model, s).map(&r, period)?;
         let image = |s: f64| -> Result<DVector<f64>, OrbitError> {
             let m = self.model(s)?;
-            self.shooting(&m).image(&r, period)
+            self.shooting(&m, s).image(&r, period)
         };
-        let p_s = (image(s + SPEED_STEP)? - image(s - SPEED_STEP)?) / (2.0 * SPEED_STEP);
+        let p_s =
+            (image(s + PARAMETER_STEP)? - image(s - PARAMETER_STEP)?) / (2.0 * PARAMETER_STEP);
         let mut jacobian = DMatrix::zeros(n, n + 1);
         jacobian
             .view_mut((0, 0), (n, n))
@@ -139,31 +220,28 @@ impl Continuation {
         Ok((orbit, jacobian))
     }
 
-    /// The orbit at the fixed speed `speed` (rad/s) from the state `guess`, as the first
-    /// point of a branch heading towards increasing speed when `up`.
+    /// The orbit at the parameter's `value` (rad/s or the level) from the state
+    /// `guess`, as the first point of a branch heading towards increasing values when
+    /// `up`.
     pub fn first_point(
         &self,
         guess: &[f64; N_STATES],
-        speed: f64,
+        value: f64,
         period: usize,
         up: bool,
     ) -> Result<Point, OrbitError> {
-        let model = self.model(speed / SPEED_UNIT)?;
-        let orbit = self.shooting(&model).solve(guess, period)?;
+        let s = value / self.parameter.unit();
+        let model = self.model(s)?;
+        let orbit = self.shooting(&model, s).solve(guess, period)?;
         let n = orbit.coordinates.len();
         let mut u = DVector::zeros(n + 1);
         u.rows_mut(0, n).copy_from(&orbit.coordinates);
-        u[n] = speed / SPEED_UNIT;
+        u[n] = s;
         let (orbit, jacobian) = self.evaluate(&u, period)?;
         let mut heading = DVector::zeros(n + 1);
         heading[n] = if up { 1.0 } else { -1.0 };
         let tangent = tangent(&jacobian, &heading)?;
-        Ok(Point {
-            speed,
-            orbit,
-            tangent,
-            jacobian,
-        })
+        Ok(self.point(s, orbit, tangent, jacobian))
     }
 
     /// Newton's corrector on the hyperplane through `predicted` normal to `normal`,
@@ -182,12 +260,7 @@ impl Continuation {
             let along = normal.dot(&(&u - predicted));
             if orbit.residual <= self.settings.tolerance && along.abs() <= 1e-12 {
                 let tangent = tangent(&jacobian, normal)?;
-                return Ok(Point {
-                    speed: u[n] * SPEED_UNIT,
-                    orbit,
-                    tangent,
-                    jacobian,
-                });
+                return Ok(self.point(u[n], orbit, tangent, jacobian));
             }
             let mut system = DMatrix::zeros(n + 1, n + 1);
             system.view_mut((0, 0), (n, n + 1)).copy_from(&jacobian);

@@ -1,12 +1,12 @@
-//! The bifurcation diagram in speed (docs/orbits.md, "Continuation"): the period-1
-//! branch from the lower end of the speed range, started on the orbit a simulation
+//! The bifurcation diagram in the speed or the torque level (docs/orbits.md,
+//! "Continuation"): the period-1 branch from the lower end of the range, started on the
+//! orbit a simulation
 //! settles on, and at each located period doubling the branch of twice the period, up
 //! to a largest period.
 
 use super::branch::{BifurcationKind, Branch};
-use super::continuation::{Continuation, SPEED_UNIT};
+use super::continuation::Continuation;
 use super::OrbitError;
-use crate::model::Params;
 use crate::simulation::{Simulation, SolverOptions};
 
 /// Mesh periods simulated from the equilibrium before the first shooting.
@@ -14,19 +14,16 @@ const SETTLING_PERIODS: usize = 300;
 
 impl Continuation {
     /// The state a simulation from the equilibrium reaches after `SETTLING_PERIODS`
-    /// mesh periods at `speed` (rad/s), at a whole number of periods (t = 0 of the
-    /// forcing).
-    pub fn settled(&self, speed: f64) -> Result<[f64; crate::model::N_STATES], OrbitError> {
-        let params = Params {
-            speed,
-            ..self.base.clone()
-        };
+    /// mesh periods at the parameter's `value` (rad/s or the level), at a whole number
+    /// of periods (t = 0 of the forcing).
+    pub fn settled(&self, value: f64) -> Result<[f64; crate::model::N_STATES], OrbitError> {
+        let (params, torques) = self.at(value / self.parameter.unit());
         let failed = |e: crate::simulation::SimError| OrbitError::Solver(e.to_string());
         let options = SolverOptions {
             rtol: 1e-9,
             ..SolverOptions::default()
         };
-        let mut sim = Simulation::new(params, options, self.torques, 0.0).map_err(failed)?;
+        let mut sim = Simulation::new(params, options, torques, 0.0).map_err(failed)?;
         let period = 2.0 * std::f64::consts::PI / sim.geometry().w_h;
         sim.advance_to(SETTLING_PERIODS as f64 * period)
             .map_err(failed)?;
@@ -76,7 +73,7 @@ impl Continuation {
                         let b = self.follow(start, 2 * period);
                         if let Some(speed) = b.returned {
                             let nearest = (0..doublings.len()).min_by(|&i, &j| {
-                                let d = |i: usize| (doublings[i].speed - speed).abs();
+                                let d = |i: usize| (self.value(&doublings[i]) - speed).abs();
                                 d(i).total_cmp(&d(j))
                             });
                             if let Some(i) = nearest {
@@ -93,8 +90,8 @@ impl Continuation {
                             bifurcations: Vec::new(),
                             returned: None,
                             end: format!(
-                                "not started at the doubling at {:.1} rpm: {e}",
-                                at.speed / SPEED_UNIT * 1000.0
+                                "not started at the doubling at {}: {e}",
+                                self.describe(self.value(&at))
                             ),
                         };
                         progress(&b);

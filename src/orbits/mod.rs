@@ -19,7 +19,7 @@ mod variational;
 mod vibration;
 
 pub use branch::{Bifurcation, BifurcationKind, Branch};
-pub use continuation::{tangent, Continuation, ContinuationSettings, Point, SPEED_UNIT};
+pub use continuation::{tangent, Continuation, ContinuationSettings, Parameter, Point, SPEED_UNIT};
 pub use flow::{flow, Flow, Segment};
 pub use saltation::{Matrix, Switch, Vector};
 pub use shooting::{Orbit, Shooting};

@@ -277,3 +277,54 @@ fn neimark_sacker_points_and_grazing_are_located() {
     );
     assert!(p.speed >= before.speed.min(branch.points[first_grazing.after].speed));
 }
+
+/// The linear case continued in the torque level at 4000 rpm, from 1 down to 0.5: each
+/// point the harmonic solution at its torques to 1e-8, the tangent the derivative of the
+/// harmonic solution in the level (central difference, +-1e-5) to 1e-5 relative.
+#[test]
+fn torque_level_branch_is_the_harmonic_solution() {
+    let base = Params {
+        k_ma: 0.0,
+        e_a_l: 1e-6,
+        e_a_r: 1e-6,
+        ..paper(4000.0, ContactLaw::Paper)
+    };
+    let torques = Torques::default();
+    let settings = ContinuationSettings {
+        from: 0.5,
+        to: 1.0,
+        ds: 0.05,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(base, torques, settings)
+        .unwrap()
+        .in_torque_level();
+    let guess = continuation.settled(1.0).unwrap();
+    let first = continuation.first_point(&guess, 1.0, 1, false).unwrap();
+    let branch = continuation.follow(first, 1);
+    assert!(branch.points.len() >= 4, "{}", branch.end);
+    assert!(branch.bifurcations.is_empty(), "{:?}", branch.bifurcations);
+    let c = &continuation.coordinates;
+    let at = |s: f64| {
+        let model = continuation.model(s).unwrap();
+        let (_, torques) = continuation.at(s);
+        harmonic(&model, c, torques).0
+    };
+    let (mut worst_point, mut worst_tangent) = (0.0f64, 0.0f64);
+    for p in &branch.points {
+        let s = p.level;
+        worst_point = worst_point.max((&p.orbit.coordinates - at(s)).amax());
+        let h = 1e-5;
+        let derivative = (at(s + h) - at(s - h)) / (2.0 * h);
+        let n = derivative.len();
+        let along = p.tangent.rows(0, n) / p.tangent[n];
+        worst_tangent = worst_tangent.max((along - &derivative).amax() / derivative.amax());
+    }
+    println!(
+        "{} points down to level {:.3}: points {worst_point:.2e}, tangent {worst_tangent:.2e}",
+        branch.points.len(),
+        branch.points.last().unwrap().level
+    );
+    assert!(worst_point < 1e-8, "{worst_point:e}");
+    assert!(worst_tangent < 1e-5, "{worst_tangent:e}");
+}
