@@ -8,7 +8,6 @@
 
 use super::continuation::{Continuation, Point};
 use super::OrbitError;
-use crate::model::ContactMode;
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// The least cosine between the tangents of consecutive points.
@@ -66,8 +65,9 @@ pub(super) struct Tests {
     sequence: Sequence,
 }
 
-/// The switches over an orbit: (helix, from, to) in time order.
-pub(super) type Sequence = Vec<(usize, ContactMode, ContactMode)>;
+/// The switches over an orbit: per helix, the (from, to) mode codes in cyclic order
+/// (`locate::sequence`).
+pub(super) type Sequence = [Vec<(u8, u8)>; 2];
 
 fn tests(p: &Point) -> Tests {
     let m = &p.orbit.monodromy;

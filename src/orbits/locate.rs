@@ -9,14 +9,30 @@ use super::continuation::{Continuation, Point};
 /// Bisections of a grazing's step: its location to 2^-12 of the step.
 const GRAZING_BISECTIONS: usize = 12;
 
-/// The switches of a point's orbit.
+/// The switches of a point's orbit, per helix, as a cyclic sequence: the order between
+/// the two helices' switches (simultaneous ones with symmetric helices fall either way
+/// by rounding) and where the cycle starts (a switch that moves across t = 0) are no
+/// grazing, so each helix's word of (from, to) is taken at its least rotation.
 pub(super) fn sequence(p: &Point) -> Sequence {
-    p.orbit
-        .flow
-        .switches
-        .iter()
-        .map(|s| (s.helix, s.from, s.to))
-        .collect()
+    let word = |helix: usize| {
+        let w: Vec<_> = p
+            .orbit
+            .flow
+            .switches
+            .iter()
+            .filter(|s| s.helix == helix)
+            .map(|s| (s.from.code(), s.to.code()))
+            .collect();
+        (0..w.len().max(1))
+            .map(|k| {
+                let mut r = w.clone();
+                r.rotate_left(k.min(w.len().saturating_sub(1)));
+                r
+            })
+            .min()
+            .unwrap_or_default()
+    };
+    [word(0), word(1)]
 }
 
 impl Continuation {

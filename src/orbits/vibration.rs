@@ -82,10 +82,16 @@ impl VibrationCoordinates {
         let w = DMatrix::from_diagonal(&metric);
         let g = DMatrix::identity(N_DOF, N_DOF) - &null * null.transpose() * &w;
         let projector = Square::from_fn(|r, c| g[(r, c)]);
-        let gsvd = g.clone().svd(true, false);
-        let u = gsvd.u.expect("U requested");
+        // The range of G is the Euclidean complement of W N: its basis from the left
+        // singular vectors of [W N | 0] with singular value 0, orthogonal to W N to
+        // rounding (a basis from G itself, an oblique projector, loses digits).
+        let mut padded = DMatrix::zeros(N_DOF, N_DOF);
+        padded.columns_mut(0, null.ncols()).copy_from(&(&w * &null));
+        let psvd = padded.svd(true, false);
+        let u = psvd.u.expect("U requested");
+        let top = psvd.singular_values.max();
         let columns: Vec<_> = (0..N_DOF)
-            .filter(|&i| gsvd.singular_values[i] > 0.5)
+            .filter(|&i| psvd.singular_values[i] <= 1e-12 * top)
             .map(|i| u.column(i).into_owned())
             .collect();
         if columns.len() + null.ncols() != N_DOF {

@@ -123,3 +123,73 @@ fn orbits_are_periodic_when_simulated_afresh() {
         assert!(gap < 1e-8, "{name} {:?}: {gap:e}", p.contact_law);
     }
 }
+
+/// The trivial directions follow the supports (docs/model.md section 5, check 2): 3 with
+/// the defaults (two rolling chains and the float), 2 with an axial support of the
+/// pinion or a torsional coupling of one wheel, 1 with both wheels coupled. The
+/// coordinates round-trip (reduce of vibration_state is the identity to 1e-12), the
+/// rigid rolling reduces to zero (1e-10 of its size), and an orbit is shot in each case
+/// (6700 rpm, with contact loss) with as many trivial multipliers, all 1 to 1e-6.
+#[test]
+fn vibration_coordinates_follow_the_supports() {
+    use double_helical_gear::orbits::VibrationCoordinates;
+    let base = paper(6700.0, crate::support::LAWS[0]);
+    for (name, p, trivial) in [
+        ("defaults", base.clone(), 3),
+        (
+            "k_pz",
+            Params {
+                k_pz: 1e8,
+                ..base.clone()
+            },
+            2,
+        ),
+        (
+            "k_pt",
+            Params {
+                k_pt: 1e5,
+                ..base.clone()
+            },
+            2,
+        ),
+        (
+            "k_pt and k_gt",
+            Params {
+                k_pt: 1e5,
+                k_gt: 1e6,
+                ..base.clone()
+            },
+            1,
+        ),
+    ] {
+        let torques = Torques::default();
+        let model = GearModel::loaded(p.clone(), Some(torques.motor)).unwrap();
+        let c = VibrationCoordinates::new(&model).unwrap();
+        let scale = model.state_scales();
+        assert_eq!(c.trivial_directions(), trivial, "{name}");
+        assert_eq!(c.dimension(), 24 - 2 * trivial, "{name}");
+        let r = nalgebra::DVector::from_fn(c.dimension(), |k, _| (k as f64 * 0.37).sin());
+        let back = c.reduce(&c.vibration_state(&r));
+        let round = (back - &r).amax();
+        assert!(round < 1e-12, "{name}: {round:e}");
+        // Relative to the rolling's own size in the state scales; the trivial directions
+        // come from an SVD of the scaled stiffness and damping, whose conditioning (the
+        // axial coupling against the axial support, 2e4) costs digits: 1e-10.
+        let rolling = c.rigid_rolling(p.speed, 1e-3);
+        let size = (0..24)
+            .map(|k| (rolling[k] / scale[k]).abs())
+            .fold(0.0, f64::max);
+        let left = c.reduce(&rolling).amax() / size;
+        assert!(left < 1e-10, "{name}: {left:e}");
+        let (_, orbit) = shoot(&p, torques, 1, 200);
+        assert_eq!(orbit.trivial.len(), 2 * trivial, "{name}");
+        for mu in &orbit.trivial {
+            assert!((mu - Complex::new(1.0, 0.0)).norm() < 1e-6, "{name}: {mu}");
+        }
+        println!(
+            "{name}: {trivial} trivial directions, {} switches, mu_max {:.6}",
+            orbit.flow.switches.len(),
+            orbit.mu_max()
+        );
+    }
+}
