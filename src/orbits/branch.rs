@@ -109,6 +109,16 @@ fn torus_test(p: &Point) -> f64 {
         .unwrap_or(1.0)
 }
 
+/// |mu| - 1 of the largest complex multiplier (-1 without one).
+fn outer_torus_test(p: &Point) -> f64 {
+    p.orbit
+        .multipliers
+        .iter()
+        .filter(|m| m.im.abs() > 1e-9)
+        .map(|m| m.norm() - 1.0)
+        .fold(-1.0, f64::max)
+}
+
 fn fold_test(p: &Point) -> f64 {
     p.tangent[p.tangent.len() - 1]
 }
@@ -258,8 +268,11 @@ impl Continuation {
             ));
         }
         let crossing = critical(b, None);
-        let complex_pair = ta.unstable.abs_diff(tb.unstable) == 2 && crossing.im.abs() > 1e-9;
-        if !fold && !doubling && smooth && complex_pair {
+        // Complex pairs that left or entered the unit circle (with symmetric helices two
+        // may cross within one step, the helices' in-phase and anti-phase pairs).
+        let change = ta.unstable.abs_diff(tb.unstable);
+        let pairs = if change % 2 == 0 { change / 2 } else { 0 };
+        if !fold && !doubling && smooth && pairs > 0 && crossing.im.abs() > 1e-9 {
             let mut ns = located(
                 BifurcationKind::NeimarkSacker,
                 torus_test,
@@ -267,18 +280,37 @@ impl Continuation {
                 torus_test(b),
                 None,
             );
-            // The nearest complex pair may change between the points: a location that
-            // does not end on the unit circle is dropped.
-            if ns
-                .point
-                .as_ref()
-                .is_some_and(|p| torus_test(p).abs() > 1e-6)
-            {
+            // The nearest complex pair may change between the points (two pairs crossing
+            // close together): then the largest complex pair's modulus, which crosses 1
+            // at one of them; a location that does not end on the unit circle is dropped.
+            let on_circle = |b: &Bifurcation| {
+                b.point.as_ref().is_some_and(|p| {
+                    torus_test(p).abs() <= 1e-6 || outer_torus_test(p).abs() <= 1e-6
+                })
+            };
+            if !on_circle(&ns) {
+                ns = located(
+                    BifurcationKind::NeimarkSacker,
+                    outer_torus_test,
+                    outer_torus_test(a),
+                    outer_torus_test(b),
+                    None,
+                );
+            }
+            if !on_circle(&ns) {
                 ns.point = None;
                 ns.value = middle;
                 ns.speed = middle_speed;
             }
+            // The further pairs of the same step, not located.
+            let unlocated = Bifurcation {
+                point: None,
+                value: middle,
+                speed: middle_speed,
+                ..ns.clone()
+            };
             found.push(ns);
+            found.extend(std::iter::repeat_n(unlocated, pairs - 1));
         }
         if !smooth {
             let point = self.locate_grazing(a, ds, &ta.sequence, period);
