@@ -25,7 +25,7 @@ fn shoot(p: &Params, torques: Torques, period: usize, settle: usize) -> (GearMod
 /// for a displacement), and its 18 multipliers equal exp(lambda T) of A's eigenvalues
 /// (in the vibration coordinates) to 1e-8; the 6 trivial ones are 1 to 1e-6 (two by
 /// two Jordan blocks: a shift and a drift, whose computed eigenvalues split as the
-/// square root of the rounding). Measured: 4.5e-10 and 1.3e-10.
+/// square root of the rounding). Measured: 6.7e-13 and 1.3e-10.
 #[test]
 fn linear_branch_is_the_harmonic_solution() {
     let p = Params {
@@ -82,7 +82,7 @@ fn linear_branch_is_the_harmonic_solution() {
 /// An orbit returns to its state after its period, simulated afresh with `Simulation`
 /// at rtol 1e-12 from the orbit's start (rigid rolling included): y(kT) minus the rigid
 /// rolling at kT equals the start minus the rigid rolling at 0 to 1e-8 in the state
-/// scales (b_n for a displacement), every law, with contact loss (measured 2e-10 to 3e-10),
+/// scales (b_n for a displacement), every law, with contact loss (measured 1e-12 to 4e-12),
 /// and the unstable orbit of `noTension` at 4750 rpm too (mu_max 1.53).
 #[test]
 fn orbits_are_periodic_when_simulated_afresh() {
