@@ -193,3 +193,25 @@ fn vibration_coordinates_follow_the_supports() {
         );
     }
 }
+
+/// `Simulation::from_state` from the state `Simulation::new` starts in takes the same
+/// trajectory to the bit (20 mesh periods with contact loss, every law): the periodicity
+/// and finite-difference tests simulate afresh with it.
+#[test]
+fn from_state_is_new_from_its_state() {
+    for law in LAWS {
+        let p = paper(6700.0, law);
+        let torques = Torques::default();
+        let options = SolverOptions {
+            rtol: 1e-9,
+            ..SolverOptions::default()
+        };
+        let mut a = Simulation::new(p.clone(), options, torques, 0.0).unwrap();
+        let mut b = Simulation::from_state(p, options, torques, 0.0, a.state()).unwrap();
+        let t = 20.0 * mesh_period(&a);
+        let (ea, eb) = (a.advance_to(t).unwrap(), b.advance_to(t).unwrap());
+        assert_eq!(ea, eb, "{law:?}");
+        assert!(!ea.is_empty(), "{law:?}: contact loss expected");
+        assert_eq!(a.state().map(f64::to_bits), b.state().map(f64::to_bits), "{law:?}");
+    }
+}
