@@ -212,6 +212,10 @@ fn from_state_is_new_from_its_state() {
         let (ea, eb) = (a.advance_to(t).unwrap(), b.advance_to(t).unwrap());
         assert_eq!(ea, eb, "{law:?}");
         assert!(!ea.is_empty(), "{law:?}: contact loss expected");
-        assert_eq!(a.state().map(f64::to_bits), b.state().map(f64::to_bits), "{law:?}");
+        assert_eq!(
+            a.state().map(f64::to_bits),
+            b.state().map(f64::to_bits),
+            "{law:?}"
+        );
     }
 }
