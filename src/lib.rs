@@ -14,6 +14,7 @@
 //! - `pair`: two f64 lanes as one SSE2 register, for the model's right-hand side (its
 //!   intrinsics are the `unsafe` kept out of [`model`]).
 
+mod avx;
 pub mod codec;
 #[cfg(feature = "drivetrain")]
 pub mod companions;
@@ -25,7 +26,7 @@ pub mod fmi3;
 mod math;
 pub mod model;
 pub mod orbits;
-mod pair;
+pub mod pair;
 pub mod resource_uri;
 pub mod simulation;
 pub mod solver;

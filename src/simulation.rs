@@ -1,9 +1,11 @@
 //! A model with its integrator, its torque inputs and its contact modes: the one object
 //! the FMU, the examples and the tests advance in time. No FMI here.
 
+use crate::model::mesh::N_SWITCHES;
+use crate::model::WITH_SPUR_LINES;
 use crate::model::{
-    ContactModes, GearModel, GearSystem, Geometry, ModeChange, Outputs, Params, TorqueRamp,
-    Torques, N_STATES,
+    ContactModes, GearModel, GearSystem, Geometry, MeshWork, ModeChange, Outputs, Params,
+    SpurLines, TorqueRamp, Torques, N_STATES,
 };
 use crate::solver::{Integrator, Settings};
 
@@ -29,6 +31,11 @@ pub struct Simulation {
     /// (`Integrator::serve_to`), which fires the switches at that step's end, and so
     /// changes these modes, only once `time()` reaches them.
     modes: ContactModes,
+    /// The friction's spur lines at `time()` (docs/model.md section 12), held as the modes.
+    spur: [SpurLines; 2],
+    /// The friction loss and the motor's work over the last call (`advance`), when the
+    /// friction is on: the efficiency over the last communication step.
+    last_work: Option<MeshWork>,
     /// Fingerprint of the parameters, stored in saved states.
     params_hash: u64,
 }
@@ -65,7 +72,8 @@ impl Simulation {
             max_steps_per_call: options.max_steps_per_call,
         };
         let modes = model.modes_of(t_start, &y0);
-        let start = model.outputs_in(modes, t_start, &y0, torques);
+        let spur = model.spur_lines_of(t_start, &y0);
+        let start = model.outputs_held(modes, spur, t_start, &y0, torques);
         if let Some((name, v)) = start.first_non_finite() {
             return Err(SimError::Initial(format!(
                 "the parameters give {name} = {v} at the start: they are out of any physical range"
@@ -82,6 +90,8 @@ impl Simulation {
             integrator,
             inputs,
             modes,
+            spur,
+            last_work: None,
             params_hash,
         })
     }
@@ -176,16 +186,37 @@ impl Simulation {
             });
         }
         let ramped = self.inputs.rate != Torques::ZERO;
-        let mut sys = GearSystem::with_modes(&self.model, self.inputs, self.modes);
+        let start = self.time();
+        let mut sys = GearSystem::with_modes(&self.model, self.inputs, self.modes, self.spur);
+        if self.model.friction().on() {
+            sys.work = Some(MeshWork::default());
+        }
         self.integrator.set_stop_at_switch(stop_at_change);
-        let result = if ramped {
-            self.integrator.advance_to(&mut sys, t_end, &mut |_, _| {})
+        // The system's functions and friction fixed at compile time (`GearSystem`).
+        let integrator = &mut self.integrator;
+        let (result, sys) = if self.model.friction().on() {
+            let mut sys = sys.with_events::<WITH_SPUR_LINES, true>();
+            let mut result = run(integrator, &mut sys, ramped, t_end);
+            // A spur gear's lines switch too, but only a contact change ends the call
+            // early: past a switch of the lines alone it goes on.
+            while stop_at_change
+                && result.is_ok()
+                && sys.changes.is_empty()
+                && integrator.time() < t_end
+            {
+                result = run(integrator, &mut sys, ramped, t_end);
+            }
+            (result, sys.with_events::<N_SWITCHES, false>())
         } else {
-            // Short calls from a step taken ahead (docs/decisions.md, "Performance").
-            self.integrator.serve_to(&mut sys, t_end, &mut |_, _| {})
+            let mut sys = sys;
+            (run(integrator, &mut sys, ramped, t_end), sys)
         };
         self.integrator.set_stop_at_switch(false);
         self.modes = sys.modes();
+        self.spur = sys.spur();
+        if t_end > start {
+            self.last_work = sys.work;
+        }
         let events = sys.changes;
         result.map_err(|e| SimError::Solver {
             last_time: self.integrator.time(),
@@ -204,8 +235,27 @@ impl Simulation {
 
     /// All outputs of docs/model.md section 7 at the current time.
     pub fn outputs(&self) -> Outputs {
-        self.model
-            .outputs_in(self.modes(), self.time(), &self.state(), self.torques())
+        let mut out = self.model.outputs_held(
+            self.modes,
+            self.spur,
+            self.time(),
+            &self.state(),
+            self.torques(),
+        );
+        if let Some(work) = self.last_work {
+            out.efficiency = work.efficiency();
+        }
+        out
+    }
+
+    /// The friction's spur lines now (docs/model.md section 12).
+    pub fn spur(&self) -> [SpurLines; 2] {
+        self.spur
+    }
+
+    /// The friction loss and the motor's work over the last call, with the friction on.
+    pub fn last_work(&self) -> Option<MeshWork> {
+        self.last_work
     }
 
     /// The 24 states now (coordinates then velocities, SI).
@@ -220,6 +270,21 @@ impl Simulation {
     /// The integrator's natural step for the next call (s).
     pub fn step_size(&self) -> f64 {
         self.integrator.step_size()
+    }
+}
+
+/// The integrator on `sys` to `t_end` (ramped inputs: exactly; else short calls from a
+/// step taken ahead, docs/decisions.md, "Performance").
+fn run<const E: usize, const F: bool>(
+    integrator: &mut Integrator<N_STATES>,
+    sys: &mut GearSystem<'_, E, F>,
+    ramped: bool,
+    t_end: f64,
+) -> Result<(), crate::solver::SolverError> {
+    if ramped {
+        integrator.advance_to(sys, t_end, &mut |_, _| {})
+    } else {
+        integrator.serve_to(sys, t_end, &mut |_, _| {})
     }
 }
 

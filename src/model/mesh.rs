@@ -276,7 +276,7 @@ impl GearModel {
 
     /// Mesh phases phi_i and their rates, both helices (docs/model.md section 3).
     #[inline(always)]
-    fn phases(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
+    pub(super) fn phases(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         if c.time_phase {
             ([c.w_h * t; 2], [c.w_h; 2])
@@ -314,10 +314,29 @@ impl GearModel {
         self.meshes(t, y, modes).force
     }
 
+    /// Stiffness, transmission error and its rate of both helices (`excitations`).
+    pub(super) fn excitations_of(
+        &self,
+        t: f64,
+        y: &[f64; N_STATES],
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        self.excitations(t, y)
+    }
+
     /// The mesh of helix `i` (0 left, 1 right) in the modes its state lies in.
     pub fn mesh(&self, i: usize, t: f64, y: &[f64; N_STATES]) -> MeshState {
         self.meshes(t, y, self.modes_of(t, y)).helix(i)
     }
+}
+
+/// The speeds of the pinion and gear halves, lane j = helix j (rad/s).
+#[inline(always)]
+pub(super) fn wheel_speeds(y: &[f64; N_STATES]) -> (Pair, Pair) {
+    let v = N_DOF + ROTATION;
+    (
+        Pair::gather(y, [v + PINION[0], v + PINION[1]]),
+        Pair::gather(y, [v + GEAR[0], v + GEAR[1]]),
+    )
 }
 
 /// Clenshaw's recurrence over the first `P` pairs of harmonics of `series` (see

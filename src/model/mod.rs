@@ -4,11 +4,13 @@
 
 mod energy;
 mod equilibrium;
+pub mod friction;
 mod gear;
 mod gear_data;
 mod geometry;
 mod jacobian;
 mod lanes;
+mod losses;
 pub mod mesh;
 mod modes;
 mod noise;
@@ -16,18 +18,21 @@ mod output_rates;
 mod outputs;
 mod params;
 mod rhs;
+mod system;
 pub mod trig;
 
-pub use energy::Energy;
+pub use energy::{Energy, PowerFlows};
+pub use friction::{FrictionLaw, Frictions, SpurLines};
 pub use gear::{GearModel, TorqueRamp};
 pub use geometry::{contact_lines, involute, iso6336, Geometry};
 pub use jacobian::StateMatrix;
+pub use losses::{MeshPowers, MeshWork};
 pub use mesh::{ContactMode, ContactModes, MeshState, Meshes};
 pub use outputs::{BearingReactions, HelixOutputs, Outputs};
 pub use params::{
     ContactLaw, InitialState, MeshPhase, MeshStiffness, ParamError, Params, MIN_TEETH,
 };
-pub use rhs::{GearSystem, ModeChange};
+pub use system::{GearSystem, ModeChange, WITH_SPUR_LINES};
 
 /// Index of the first coordinate (y) of each half in the state, docs/model.md section 1
 /// order: [left, right].

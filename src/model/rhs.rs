@@ -1,21 +1,18 @@
 //! The equations of motion (docs/model.md section 4) as the right-hand side of the
-//! 24-state first-order system, and the model as the integrator sees it: a hybrid system
-//! whose contact modes change only at located switches (docs/model.md section 3).
+//! 24-state first-order system, in held contact modes (the system the integrator sees is
+//! `system.rs`).
 //!
 //! The right-hand side is the product's hot loop (about 270 evaluations per mesh period):
 //! no division, no allocation, no branch that depends on anything but the model's fixed
 //! options, and at most one `sin` (or one `sin_cos` with a transmission error) and one
 //! `sqrt` (only when the stiffness varies) per helix.
 
+use super::friction::SpurLines;
 use super::lanes::BodyLanes;
-use super::mesh::{
-    ContactMode, ContactModes, N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE,
-    SWITCH_PUSH,
-};
+use super::mesh::ContactModes;
 use super::modes::Branches;
-use super::{ContactLaw, GearModel, TorqueRamp, Torques, GEAR, N_DOF, N_STATES, PINION};
+use super::{GearModel, Torques, GEAR, N_DOF, N_STATES, PINION};
 use crate::pair::Pair;
-use crate::solver::{Event, OdeSystem};
 
 impl GearModel {
     /// The right-hand side of the 24-state system at time `t` under `torques`, in the
@@ -35,28 +32,58 @@ impl GearModel {
         torques: Torques,
         dy: &mut [f64; N_STATES],
     ) {
+        self.rhs_held(modes, self.spur_lines_of(t, y), t, y, torques, dy)
+    }
+
+    /// `rhs_in` with the spur lines `spur` held (docs/model.md section 12).
+    #[inline(always)]
+    pub fn rhs_held(
+        &self,
+        modes: ContactModes,
+        spur: [SpurLines; 2],
+        t: f64,
+        y: &[f64; N_STATES],
+        torques: Torques,
+        dy: &mut [f64; N_STATES],
+    ) {
         let torques = Pair::new(torques.motor, torques.load);
-        self.rhs_with(&self.branches(modes), t, y, torques, dy)
+        let b = Branches {
+            spur,
+            ..self.branches(modes)
+        };
+        if self.coeffs.friction {
+            self.friction_rhs(&b, t, y, torques, dy);
+        } else {
+            self.rhs_with::<false>(&b, t, y, torques, dy);
+        }
     }
 
     /// `rhs_in` with the modes' branches `b` (`branches`) and the torques as a pair
-    /// (motor, load).
+    /// (motor, load); `FRICTION`: the model has a friction law (then `coeffs.friction`).
     #[inline(always)]
-    fn rhs_with(
+    pub(in crate::model) fn rhs_with<const FRICTION: bool>(
         &self,
         b: &Branches,
         t: f64,
         y: &[f64; N_STATES],
         torques: Pair,
         dy: &mut [f64; N_STATES],
-    ) {
+    ) -> f64 {
         let c = &self.coeffs;
         let f = Pair::from_array(self.meshes_in(t, y, b).force);
         let v = N_DOF;
         dy[..N_DOF].copy_from_slice(&y[N_DOF..]);
         let l = &self.lanes;
         let per_torque = l.torque * torques;
-        let (tp, tg) = (per_torque.splat_low(), per_torque.splat_high());
+        let (mut tp, mut tg) = (per_torque.splat_low(), per_torque.splat_high());
+        let mut loss = 0.0;
+        if FRICTION {
+            let fr = self.frictions_in(t, y, f, b);
+            tp = tp + fr.pinion_torque * Pair::splat(c.inv_jp);
+            tg = tg + fr.gear_torque * Pair::splat(c.inv_jg);
+            let [l0, l1] = fr.loss.to_array();
+            loss = l0 + l1;
+        }
         body(y, dy, PINION, &l.pinion, f, l.g, tp);
         body(y, dy, GEAR, &l.gear, f, l.g, tg);
         if c.torsional_only {
@@ -67,6 +94,7 @@ impl GearModel {
                 dy[v + b + 1] = 0.0;
             }
         }
+        loss
     }
 }
 
@@ -102,161 +130,4 @@ fn body(
     );
     let th = pos(2);
     store(2, c.a_th * f + torque - c.kt * (th - th.swap()));
-}
-
-/// A change of contact mode of one helix, at a located switch.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ModeChange {
-    pub time: f64,
-    /// 0 left, 1 right.
-    pub helix: usize,
-    pub from: ContactMode,
-    pub to: ContactMode,
-}
-
-/// The model under a torque ramp in its current contact modes, as the integrator sees
-/// it. `switch` changes the modes at located switches and records each change.
-#[derive(Clone, Debug)]
-pub struct GearSystem<'a> {
-    pub model: &'a GearModel,
-    pub inputs: TorqueRamp,
-    /// Private, so that `branches` always belongs to it (`modes()`).
-    modes: ContactModes,
-    branches: Branches,
-    /// The mode changes since this system was made, in order.
-    pub changes: Vec<ModeChange>,
-}
-
-impl<'a> GearSystem<'a> {
-    /// The model under `inputs` in the modes state `y0` at `t0` lies in.
-    pub fn new(model: &'a GearModel, inputs: TorqueRamp, t0: f64, y0: &[f64; N_STATES]) -> Self {
-        Self::with_modes(model, inputs, model.modes_of(t0, y0))
-    }
-
-    pub fn with_modes(model: &'a GearModel, inputs: TorqueRamp, modes: ContactModes) -> Self {
-        GearSystem {
-            model,
-            inputs,
-            modes,
-            branches: model.branches(modes),
-            changes: Vec::new(),
-        }
-    }
-
-    /// The contact modes the system is in.
-    pub fn modes(&self) -> ContactModes {
-        self.modes
-    }
-}
-
-impl OdeSystem<N_STATES> for GearSystem<'_> {
-    const N_EVENTS: usize = N_SWITCHES;
-
-    /// Inlined into the integrator's stages, so that its AVX variant covers it too.
-    #[inline(always)]
-    fn rhs(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
-        // `TorqueRamp::at` on a pair (the same operations).
-        let r = &self.inputs;
-        let start = Pair::new(r.start.motor, r.start.load);
-        let rate = Pair::new(r.rate.motor, r.rate.load);
-        let torques = start + rate * Pair::splat(t - r.t0);
-        self.model.rhs_with(&self.branches, t, y, torques, dydt)
-    }
-
-    #[inline]
-    fn events(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64]) {
-        self.model.switching_functions(t, y, self.modes, g)
-    }
-
-    /// The deflection thresholds move at delta_dot; the rate of the contact force is not
-    /// computed (it needs the accelerations). Inlined into the stepping loop, which calls
-    /// it once per step (and so into its AVX variant).
-    #[inline(always)]
-    fn events_and_rates(&self, t: f64, y: &[f64; N_STATES], g: &mut [f64], rates: &mut [f64]) {
-        let rate = self
-            .model
-            .switching_functions_and_rates(t, y, self.modes, g);
-        for (i, r) in rate.into_iter().enumerate() {
-            let base = SWITCHES_PER_HELIX * i;
-            rates[base + SWITCH_DRIVE] = r;
-            rates[base + SWITCH_BACK] = r;
-            rates[base + SWITCH_PUSH] = f64::NAN;
-        }
-    }
-
-    /// The deflections depend on the coordinates only; the contact force of
-    /// `noTension` on the velocities too.
-    fn event_states(&self) -> usize {
-        if self.model.params().contact_law == ContactLaw::NoTension {
-            N_STATES
-        } else {
-            N_DOF
-        }
-    }
-
-    /// The contact force of `noTension` is a switching function only in contact: it is
-    /// redefined where a helix's mode changes.
-    fn switch(&mut self, t: f64, y: &[f64; N_STATES], events: &[Event]) -> Option<u32> {
-        let mut changed = None;
-        for i in 0..2 {
-            let (mut crossed, mut rising) = (0u32, 0u32);
-            for e in events.iter().filter(|e| e.index / SWITCHES_PER_HELIX == i) {
-                let k = e.index % SWITCHES_PER_HELIX;
-                crossed |= 1 << k;
-                if e.rising {
-                    rising |= 1 << k;
-                }
-            }
-            if crossed == 0 {
-                continue;
-            }
-            let from = self.modes[i];
-            let to = self.model.next_mode(i, from, crossed, rising, t, y);
-            if to != from {
-                self.modes[i] = to;
-                self.branches = self.model.branches(self.modes);
-                self.changes.push(ModeChange {
-                    time: t,
-                    helix: i,
-                    from,
-                    to,
-                });
-                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
-                changed = Some(changed.unwrap_or(0) | push);
-            }
-        }
-        changed
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::Params;
-
-    /// `GearSystem::rhs` computes the torque ramp on a pair: the bits of `TorqueRamp::at`.
-    #[test]
-    fn system_rhs_is_the_models_under_a_ramp() {
-        let model = GearModel::new(Params::default()).unwrap();
-        let start = Torques {
-            motor: 310.0,
-            load: 905.0,
-        };
-        let y = model.initial_state(start).unwrap();
-        let ramp = TorqueRamp {
-            t0: 0.3,
-            start,
-            rate: Torques {
-                motor: -1.7e3,
-                load: 2.9e4,
-            },
-        };
-        let sys = GearSystem::new(&model, ramp, 0.3, &y);
-        for t in [0.3, 0.3001234, 0.31] {
-            let (mut a, mut b) = ([0.0; N_STATES], [0.0; N_STATES]);
-            sys.rhs(t, &y, &mut a);
-            model.rhs_in(sys.modes(), t, &y, ramp.at(t), &mut b);
-            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "t = {t}");
-        }
-    }
 }

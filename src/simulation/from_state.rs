@@ -27,6 +27,7 @@ impl Simulation {
             max_steps_per_call: options.max_steps_per_call,
         };
         let modes = model.modes_of(t_start, &y0);
+        let spur = model.spur_lines_of(t_start, &y0);
         let integrator =
             Integrator::new(settings, t_start, y0).map_err(|e| SimError::Initial(e.to_string()))?;
         Ok(Simulation {
@@ -37,6 +38,8 @@ impl Simulation {
                 ..TorqueRamp::constant(torques)
             },
             modes,
+            spur,
+            last_work: None,
             params_hash,
         })
     }

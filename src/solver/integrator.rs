@@ -319,6 +319,9 @@ impl<const N: usize> Integrator<N> {
             self.f = self.f_new;
             self.stats.steps += 1;
             self.switches_here = 0;
+            if sys.observes() {
+                self.show_step(sys, h, defer_after);
+            }
             if kind == StepKind::Natural {
                 self.h = self.controller.accepted(
                     h,

@@ -3,6 +3,8 @@
 //! One test binary (docs/testing.md).
 
 mod simulation_extremes;
+mod simulation_friction;
+mod simulation_power_balance;
 mod simulation_short_calls;
 mod simulation_state;
 mod sweep_continuation;
