@@ -53,6 +53,7 @@ pub fn flow(
     t1: f64,
     rtol: f64,
 ) -> Result<Flow, OrbitError> {
+    super::refuse_friction(model)?;
     if !model.has_affine_modes() {
         return Err(OrbitError::Unsupported(
             "the orbits need meshPhase = time (a forcing periodic in time)".into(),

@@ -42,6 +42,7 @@ impl VibrationCoordinates {
                 "torsionalOnly (its locked coordinates are not vibration coordinates)".into(),
             ));
         }
+        super::refuse_friction(model)?;
         let scale = model.state_scales();
         let w_n = model.geometry().w_n;
         // Stiffness and damping in contact (every support and the mesh), scaled.

@@ -4,5 +4,6 @@
 mod orbits_continuation;
 mod orbits_jacobian;
 mod orbits_monodromy;
+mod orbits_refused;
 mod orbits_shooting;
 mod support;
