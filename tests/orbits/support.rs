@@ -3,9 +3,12 @@
 use double_helical_gear::model::{
     ContactLaw, ContactMode, GearModel, MeshPhase, Params, Torques, N_STATES,
 };
-use double_helical_gear::orbits::VibrationCoordinates;
+use double_helical_gear::orbits::{
+    Branch, Continuation, ContinuationSettings, VibrationCoordinates,
+};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use nalgebra::{Complex, DMatrix, DVector};
+use std::sync::OnceLock;
 
 pub const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -56,6 +59,17 @@ pub fn harmonic(
     c: &VibrationCoordinates,
     torques: Torques,
 ) -> (DVector<f64>, DMatrix<f64>) {
+    let (steady, z, a) = harmonic_parts(model, c, torques);
+    (steady + z.map(|x| x.re), a)
+}
+
+/// The parts of `harmonic`: the steady part -A^-1 b0, the complex amplitude
+/// z = (i w_h - A)^-1 (b1 - i b2) (x(t) = steady + Re(z e^(i w_h t))) and A.
+pub fn harmonic_parts(
+    model: &GearModel,
+    c: &VibrationCoordinates,
+    torques: Torques,
+) -> (DVector<f64>, DVector<Complex<f64>>, DMatrix<f64>) {
     let drive = [ContactMode::Drive; 2];
     let zero = [0.0; N_STATES];
     let a = model.jacobian_in(drive, 0.0, &zero);
@@ -77,5 +91,24 @@ pub fn harmonic(
     let shifted = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, w) - complex(&a);
     let rhs = DVector::from_fn(n, |k, _| Complex::new(b1[k], -b2[k]));
     let z = shifted.lu().solve(&rhs).unwrap();
-    (steady + z.map(|x| x.re), a)
+    (steady, z, a)
+}
+
+/// The example's default diagram (docs/orbits.md section 8): the paper's case (`paper`
+/// law, time phase, the paper's torques) from 3000 to 9000 rpm, up to period 4, with
+/// the continuation that made it; computed once per test binary.
+pub fn paper_diagram() -> &'static (Continuation, Vec<Branch>) {
+    static DIAGRAM: OnceLock<(Continuation, Vec<Branch>)> = OnceLock::new();
+    DIAGRAM.get_or_init(|| {
+        let settings = ContinuationSettings {
+            from: 3000.0 * RPM,
+            to: 9000.0 * RPM,
+            max_points: 400,
+            ..ContinuationSettings::default()
+        };
+        let base = paper(3000.0, ContactLaw::Paper);
+        let c = Continuation::new(base, Torques::default(), settings).unwrap();
+        let branches = c.diagram(4, &mut |_| {}).unwrap();
+        (c, branches)
+    })
 }
