@@ -40,3 +40,46 @@ fn friction_is_refused() {
     let none = GearModel::loaded(paper(6700.0, ContactLaw::Paper), Some(torques.motor));
     assert!(Shooting::new(&none.unwrap(), torques).is_ok());
 }
+
+/// Why the orbits need more than the Jacobian's friction terms: the friction takes its
+/// power from the rolling (docs/model.md section 12), so under the constant torques of
+/// the orbits layer, balanced without friction, the pair decelerates and has no
+/// periodic orbit at its speed. The reduced angular momentum L = sum_i (J_pi w_pi +
+/// J_gi (r_b / R_b) w_gi) at mesh periods 100 and 200 (6700 rpm, the paper's torques):
+/// without friction it stays to 1e-9 of itself (check 4); with `constant`, mu = 0.05,
+/// it falls by more than 1e-6 of itself per mesh period (measured 3e-17 and -1.32e-5).
+#[test]
+fn friction_decelerates_the_rolling() {
+    use double_helical_gear::model::{GEAR, N_DOF, PINION, ROTATION};
+    use double_helical_gear::simulation::{Simulation, SolverOptions};
+    let drift = |law: FrictionLaw| {
+        let p = Params {
+            friction_law: law,
+            mu: 0.05,
+            ..paper(6700.0, ContactLaw::Paper)
+        };
+        let options = SolverOptions {
+            rtol: 1e-10,
+            ..SolverOptions::default()
+        };
+        let mut sim = Simulation::new(p, options, Torques::default(), 0.0).unwrap();
+        let g = sim.geometry().clone();
+        let t = mesh_period(&sim);
+        let mut momentum = |periods: f64| {
+            sim.advance_to(periods * t).unwrap();
+            let y = sim.state();
+            (0..2)
+                .map(|i| {
+                    g.j_pinion_half * y[N_DOF + PINION[i] + ROTATION]
+                        + g.j_gear_half * g.ratio() * y[N_DOF + GEAR[i] + ROTATION]
+                })
+                .sum::<f64>()
+        };
+        let (a, b) = (momentum(100.0), momentum(200.0));
+        (b - a) / a / 100.0
+    };
+    let (none, constant) = (drift(FrictionLaw::None), drift(FrictionLaw::Constant));
+    println!("L per mesh period: {none:.2e} without friction, {constant:.2e} with mu = 0.05");
+    assert!(none.abs() < 1e-11, "{none:e}");
+    assert!(constant < -1e-6, "{constant:e}");
+}
