@@ -63,7 +63,7 @@ fn friction_decelerates_the_rolling() {
             ..SolverOptions::default()
         };
         let mut sim = Simulation::new(p, options, Torques::default(), 0.0).unwrap();
-        let g = sim.geometry().clone();
+        let g = *sim.geometry();
         let t = mesh_period(&sim);
         let mut momentum = |periods: f64| {
             sim.advance_to(periods * t).unwrap();
