@@ -6,7 +6,9 @@
 //! term by term from the coefficients the right-hand side itself uses.
 
 use super::mesh::{SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE, SWITCH_PUSH};
-use super::{ContactLaw, ContactModes, GearModel, GEAR, N_DOF, N_STATES, PINION};
+use super::{
+    ContactLaw, ContactModes, FrictionLaw, GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION,
+};
 use crate::math;
 
 /// A 24 x 24 matrix, row-major: `j[r][c]` = d(dy_r) / d(y_c).
@@ -37,8 +39,10 @@ impl GearModel {
     }
 
     /// The Jacobian of `rhs_in(modes, t, .)` with respect to the state, exact under the
-    /// `time` mesh phase (`has_affine_modes`), where it does not depend on `y` (`y`
-    /// is only passed to the mesh law, which reads the stiffness and damping at `t`).
+    /// `time` mesh phase (`has_affine_modes`), where it does not depend on `y` without
+    /// friction (`y` is then only passed to the mesh law, which reads the stiffness and
+    /// damping at `t`); with the friction of `friction_in_jacobian` it has its torques'
+    /// terms, which depend on the mesh force and the speeds in `y`.
     pub fn jacobian_in(&self, modes: ContactModes, t: f64, y: &[f64; N_STATES]) -> StateMatrix {
         let c = &self.coeffs;
         let b = self.branches(modes);
@@ -67,6 +71,16 @@ impl GearModel {
                 }
             }
         }
+        if self.friction_in_jacobian() {
+            self.add_friction(
+                &mut j,
+                t,
+                y,
+                m.force,
+                [0, 1].map(|i| b.active[i] * b.spring[i] * m.k[i]),
+                [0, 1].map(|i| b.active[i] * m.c[i]),
+            );
+        }
         // Supports and couplings of each body, half i against its partner 1 - i.
         for (base, [ky, cy, kz, cz, klr, clr, kt]) in [
             (PINION, [c.kpy, c.cpy, c.kpz, c.cpz, c.kplr, c.cplr, c.kpt]),
@@ -92,6 +106,56 @@ impl GearModel {
             }
         }
         j
+    }
+
+    /// Whether `jacobian_in` has the friction's terms: `frictionLaw = constant` on a
+    /// helical gear (docs/orbits.md section 2). Under `iso14179` the coefficient's
+    /// derivatives, and for a spur gear the held lines, are not written out.
+    pub fn friction_in_jacobian(&self) -> bool {
+        let f = &self.friction;
+        f.law == FrictionLaw::Constant && !f.spur
+    }
+
+    /// The friction torques' terms (docs/orbits.md section 2): T_fp,i = -mu |F_i| P_i on
+    /// the pinion half's rotation, T_fg,i = mu |F_i| G_i on the gear half's, over their
+    /// inertias; d|F_i| = sign(F_i) dF_i with dF_i = `dq`_i grad delta_i . dq +
+    /// `dv`_i grad delta_i . dv, and the arms' derivatives in the half's speeds.
+    fn add_friction(
+        &self,
+        j: &mut StateMatrix,
+        t: f64,
+        y: &[f64; N_STATES],
+        force: [f64; 2],
+        dq: [f64; 2],
+        dv: [f64; 2],
+    ) {
+        let (c, v, mu) = (&self.coeffs, N_DOF, self.friction.mu);
+        let sigma = self.line_coordinates(t, y);
+        for i in 0..2 {
+            let grad = self.deflection_gradient(i);
+            let (wp, wg) = (v + PINION[i] + ROTATION, v + GEAR[i] + ROTATION);
+            let arms = self.friction.helical_arms(sigma[i], y[wp], y[wg]);
+            let f = force[i];
+            let sign = if f > 0.0 {
+                1.0
+            } else if f < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            for (row, per, arm, d) in [
+                (wp, -mu * c.inv_jp, arms.pinion, arms.d_pinion),
+                (wg, mu * c.inv_jg, arms.gear, arms.d_gear),
+            ] {
+                let k = per * sign * arm;
+                for (col, g) in grad.iter().enumerate() {
+                    j[row][col] += k * dq[i] * g;
+                    j[row][v + col] += k * dv[i] * g;
+                }
+                j[row][wp] += per * f.abs() * d[0];
+                j[row][wg] += per * f.abs() * d[1];
+            }
+        }
     }
 
     /// The gradient with respect to the state of switching function `index`

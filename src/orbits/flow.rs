@@ -6,6 +6,7 @@
 use super::saltation::{switches, Matrix, Switch};
 use super::variational::{states, Variational, N_AUGMENTED, PHI, TRACE};
 use super::OrbitError;
+use crate::model::mesh::N_SWITCHES;
 use crate::model::{ContactModes, GearModel, GearSystem, TorqueRamp, Torques, N_STATES};
 use crate::solver::{Integrator, Settings};
 
@@ -53,7 +54,31 @@ pub fn flow(
     t1: f64,
     rtol: f64,
 ) -> Result<Flow, OrbitError> {
-    super::refuse_friction(model)?;
+    if model.params().friction_law != crate::model::FrictionLaw::None
+        && !model.friction_in_jacobian()
+    {
+        return Err(OrbitError::Unsupported(
+            "the flow's derivative has the friction of frictionLaw = constant on a helical \
+             gear only (not iso14179, nor a spur gear's held lines)"
+                .into(),
+        ));
+    }
+    if model.params().friction_law != crate::model::FrictionLaw::None {
+        flow_in::<true>(model, torques, t0, y0, t1, rtol)
+    } else {
+        flow_in::<false>(model, torques, t0, y0, t1, rtol)
+    }
+}
+
+/// `flow` with the friction applied (`F`) or not.
+fn flow_in<const F: bool>(
+    model: &GearModel,
+    torques: Torques,
+    t0: f64,
+    y0: &[f64; N_STATES],
+    t1: f64,
+    rtol: f64,
+) -> Result<Flow, OrbitError> {
     if !model.has_affine_modes() {
         return Err(OrbitError::Unsupported(
             "the orbits need meshPhase = time (a forcing periodic in time)".into(),
@@ -87,7 +112,7 @@ pub fn flow(
         ..TorqueRamp::constant(torques)
     };
     let mut sys = Variational {
-        gear: GearSystem::new(model, ramp, t0, y0),
+        gear: GearSystem::new(model, ramp, t0, y0).with_events::<N_SWITCHES, F>(),
         crossings: Vec::new(),
     };
     let mut out = Flow {

@@ -48,17 +48,19 @@ impl std::fmt::Display for OrbitError {
 
 impl std::error::Error for OrbitError {}
 
-/// Refuses a model with sliding friction (docs/orbits.md section 1): the Jacobian of a
-/// contact mode (`GearModel::jacobian_in`) has no friction terms, so the monodromy and
-/// the multipliers would be those of the gear without friction.
+/// Refuses a model with sliding friction for the orbits (docs/orbits.md section 1): the
+/// friction takes its power from the rolling, so under constant torques balanced
+/// without it the pair decelerates and has no periodic orbit at the nominal speed (the
+/// flow and its derivative, `flow`, do take `frictionLaw = constant` on a helical gear).
 fn refuse_friction(model: &crate::model::GearModel) -> Result<(), OrbitError> {
     let law = model.params().friction_law;
     if law == crate::model::FrictionLaw::None {
         return Ok(());
     }
     Err(OrbitError::Unsupported(format!(
-        "frictionLaw = {}: the Jacobian of the orbits has no friction terms; \
-         the orbits need frictionLaw = none",
+        "frictionLaw = {}: the friction decelerates the rolling under constant torques, \
+         so there is no periodic orbit at the nominal speed; the orbits need \
+         frictionLaw = none",
         format!("{law:?}").to_lowercase()
     )))
 }

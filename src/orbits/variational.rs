@@ -3,8 +3,10 @@
 //! Phi' = J(t) Phi of the current segment, and the integral of tr J. Integrated on the
 //! same steps as the state, Phi is the derivative of the numerical flow of the segment
 //! (the right-hand side of a mode is affine under `meshPhase = time`, so a Runge-Kutta
-//! step of Phi is the derivative of the step of the state).
+//! step of Phi is the derivative of the step of the state; with friction, whose torques
+//! are not affine in the state, to the integrator's tolerance).
 
+use crate::model::mesh::N_SWITCHES;
 use crate::model::{ContactModes, GearSystem, N_DOF, N_STATES};
 use crate::solver::{Event, OdeSystem};
 
@@ -26,9 +28,10 @@ pub struct Crossing {
     pub after: ContactModes,
 }
 
-/// The gear system with its variational equations; records each mode change.
-pub struct Variational<'a> {
-    pub gear: GearSystem<'a>,
+/// The gear system with its variational equations; records each mode change. `F`: the
+/// friction is applied (`GearSystem`'s, without a spur gear's switching functions).
+pub struct Variational<'a, const F: bool = false> {
+    pub gear: GearSystem<'a, N_SWITCHES, F>,
     pub crossings: Vec<Crossing>,
 }
 
@@ -37,8 +40,8 @@ pub fn states(y: &[f64; N_AUGMENTED]) -> &[f64; N_STATES] {
     y[..N_STATES].try_into().expect("24 states")
 }
 
-impl OdeSystem<N_AUGMENTED> for Variational<'_> {
-    const N_EVENTS: usize = <GearSystem as OdeSystem<N_STATES>>::N_EVENTS;
+impl<const F: bool> OdeSystem<N_AUGMENTED> for Variational<'_, F> {
+    const N_EVENTS: usize = N_SWITCHES;
 
     fn rhs(&self, t: f64, y: &[f64; N_AUGMENTED], dydt: &mut [f64; N_AUGMENTED]) {
         let x = states(y);

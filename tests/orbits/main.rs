@@ -4,6 +4,7 @@
 //! against the permanent-contact boundary; the refused friction.
 
 mod orbits_continuation;
+mod orbits_friction;
 mod orbits_grazing;
 mod orbits_jacobian;
 mod orbits_monodromy;

@@ -1,16 +1,24 @@
-//! The options the orbits refuse (docs/orbits.md section 1): sliding friction, whose
-//! terms the Jacobian of a contact mode does not have.
+//! The options the orbits refuse (docs/orbits.md section 1): sliding friction, which
+//! decelerates the rolling under constant torques; the flow's derivative takes it under
+//! `frictionLaw = constant` on a helical gear only.
 
 use crate::support::*;
 use double_helical_gear::model::{ContactLaw, FrictionLaw, GearModel, Params, Torques};
 use double_helical_gear::orbits::{flow, Continuation, ContinuationSettings, OrbitError, Shooting};
 
 /// Every friction law but `none`, helical (the paper's gear) and spur (beta = 0, whose
-/// lines are held between switches): shooting, the continuation and the bare flow
-/// each answer `Unsupported` naming `frictionLaw` and the law; `none` is accepted.
+/// lines are held between switches): shooting and the continuation answer
+/// `Unsupported` naming `frictionLaw` and the law; the bare flow (with its derivative)
+/// takes `constant` on the helical gear and refuses `iso14179` and the spur gear; `none`
+/// is accepted everywhere.
 #[test]
 fn friction_is_refused() {
     let torques = Torques::default();
+    let flow_refused = OrbitError::Unsupported(
+        "the flow's derivative has the friction of frictionLaw = constant on a helical \
+         gear only (not iso14179, nor a spur gear's held lines)"
+            .into(),
+    );
     for law in [FrictionLaw::Constant, FrictionLaw::Iso14179] {
         for beta in [Params::default().beta, 0.0] {
             let p = Params {
@@ -22,8 +30,9 @@ fn friction_is_refused() {
             let model = GearModel::loaded(p.clone(), Some(torques.motor)).unwrap();
             let name = format!("{law:?}").to_lowercase();
             let expected = OrbitError::Unsupported(format!(
-                "frictionLaw = {name}: the Jacobian of the orbits has no friction terms; \
-                 the orbits need frictionLaw = none"
+                "frictionLaw = {name}: the friction decelerates the rolling under constant \
+                 torques, so there is no periodic orbit at the nominal speed; the orbits \
+                 need frictionLaw = none"
             ));
             let shooting = Shooting::new(&model, torques).map(|_| ()).unwrap_err();
             assert_eq!(shooting, expected, "{law:?}, beta = {beta}");
@@ -31,22 +40,27 @@ fn friction_is_refused() {
                 .map(|_| ())
                 .unwrap_err();
             assert_eq!(continuation, expected, "{law:?}, beta = {beta}");
+            assert!(expected.to_string().contains("frictionLaw = "));
             let y0 = model.initial_state(torques).unwrap();
             let bare = flow(&model, torques, 0.0, &y0, 1e-4, 1e-9).map(|_| ());
-            assert_eq!(bare.unwrap_err(), expected, "{law:?}, beta = {beta}");
-            assert!(expected.to_string().contains("frictionLaw = "));
+            if law == FrictionLaw::Constant && beta != 0.0 {
+                assert_eq!(bare, Ok(()), "{law:?}, beta = {beta}");
+            } else {
+                assert_eq!(bare, Err(flow_refused.clone()), "{law:?}, beta = {beta}");
+            }
         }
     }
     let none = GearModel::loaded(paper(6700.0, ContactLaw::Paper), Some(torques.motor));
     assert!(Shooting::new(&none.unwrap(), torques).is_ok());
 }
 
-/// Why the orbits need more than the Jacobian's friction terms: the friction takes its
+/// Why the orbits refuse the friction: it takes its
 /// power from the rolling (docs/model.md section 12), so under the constant torques of
 /// the orbits layer, balanced without friction, the pair decelerates and has no
 /// periodic orbit at its speed. The reduced angular momentum L = sum_i (J_pi w_pi +
 /// J_gi (r_b / R_b) w_gi) at mesh periods 100 and 200 (6700 rpm, the paper's torques):
-/// without friction it stays to 1e-9 of itself (check 4); with `constant`, mu = 0.05,
+/// without friction it stays to 1e-11 of itself per period (check 4); with `constant`,
+/// mu = 0.05,
 /// it falls by more than 1e-6 of itself per mesh period (measured 3e-17 and -1.32e-5).
 #[test]
 fn friction_decelerates_the_rolling() {

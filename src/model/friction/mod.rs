@@ -2,10 +2,12 @@
 //! laws, the plane of action of one helix as the friction sees it, and the friction of
 //! both helices at an instant, for the right-hand side and the outputs alike.
 
+mod arms;
 mod gear;
 mod lines;
 mod spur;
 
+pub use arms::Arms;
 pub use spur::{SpurLines, FRICTION_SWITCHES_PER_HELIX, N_FRICTION_SWITCHES};
 
 use super::involute::Involute;
