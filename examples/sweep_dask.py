@@ -17,6 +17,9 @@ Rust sweep (`cargo run --release --example sweep -- --mode independent`, docs/sw
 Through the FMU every point starts from its own equilibrium: FMI 2.0 fixes the parameters
 at initialization and a saved FMU state belongs to its parameters, so a point cannot
 continue from another point's state; continuation (up and down) sweeps are the Rust tool's.
+With --map the grid is speed x motor torque (--torques, fractions of the FMU's default
+motor torque, each with the load torque that balances it), written to `operating_map.csv`
+and `operating_map.png` as `cargo run --release --example operating_map` writes them.
 The call sequence is the Rust tool's exactly (the settling window in one fmi2DoStep, then
 one step per sample), so an independent sweep gives the same numbers either way. The
 Poincare rates come from the FMU's `mesh.left.deltaDot` / `mesh.right.deltaDot`.
@@ -34,9 +37,12 @@ from pathlib import Path
 
 # Only the client writes the files; the workers are sent run_chunk and what it uses from
 # this script, pickled by value, so they need no module of their own.
-from sweep_dask_output import HELICES, write_figures, write_poincare, write_statistics
+from sweep_dask_output import (HELICES, write_figures, write_map, write_map_figure,
+                               write_poincare, write_statistics)
 
 MOTOR_TORQUE = ("T_p", "motorTorque")
+# The operating map's torque levels, as examples/operating_map's (fractions of the paper's).
+MAP_TORQUES = "0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4,1.5,1.6"
 
 
 def grid(start, stop, points):
@@ -206,8 +212,9 @@ def run_point(slave, settings, plan):
         slave.stop()
 
 
-def run_chunk(fmu, chunk, fixed, param, plan):
-    """One Dask task: the grid points `chunk` [(index, value)], each from its equilibrium.
+def run_chunk(fmu, chunk, fixed, plan):
+    """One Dask task: the grid points `chunk` [(index, {name: value})], each from its
+    equilibrium with the fixed settings and its own swept values.
 
     `fmu` is a path on the worker, or the FMU's bytes (--ship-fmu)."""
     from fmpy import extract
@@ -222,15 +229,23 @@ def run_chunk(fmu, chunk, fixed, param, plan):
         unzip_dir = extract(str(fmu_path), unzipdir=str(work / "fmu"))
         slave = Slave(str(fmu_path), unzip_dir, f"sweep-{chunk[0][0]}")
         out = []
-        for index, value in chunk:
+        for index, swept in chunk:
             settings = dict(fixed)
-            settings[param] = value
+            settings.update(swept)
             point = run_point(slave, settings, plan)
-            point.update(index=index, value=value)
+            point.update(index=index, swept=swept)
             out.append(point)
         return out
     finally:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def paper_motor_torque(fmu_path):
+    """The FMU's default motor torque (N m), the unit of the map's torque levels."""
+    from fmpy import read_model_description
+
+    [v] = [v for v in read_model_description(fmu_path).modelVariables if v.name == "motorTorque"]
+    return float(v.start)
 
 
 def main(argv=None):
@@ -253,12 +268,21 @@ def main(argv=None):
                         help="LocalCluster worker processes (without --scheduler)")
     parser.add_argument("--ship-fmu", action="store_true",
                         help="send the FMU's bytes with the tasks instead of its path")
-    parser.add_argument("--out", type=Path, default=Path("results/sweep-dask"))
+    parser.add_argument("--map", action="store_true",
+                        help="the operating map: speed x motor torque (--torques), "
+                             "written to operating_map.csv and operating_map.png")
+    parser.add_argument("--torques", type=lambda t: [float(x) for x in t.split(",")],
+                        default=[float(x) for x in MAP_TORQUES.split(",")],
+                        help="the map's motor torque levels, fractions of the paper's")
+    parser.add_argument("--out", type=Path, help="results/sweep-dask, or "
+                        "results/operating-map-dask with --map")
     parser.add_argument("--no-figures", action="store_true")
     args = parser.parse_args(argv)
 
     from dask.distributed import Client, LocalCluster
 
+    if args.out is None:
+        args.out = Path("results/operating-map-dask" if args.map else "results/sweep-dask")
     values = grid(args.start, args.stop, args.points)
     plan = {
         "first_settle_periods": args.first_settle_periods,
@@ -267,7 +291,18 @@ def main(argv=None):
         "rtol": args.rtol,
     }
     fixed = list(args.fixed)
-    indexed = list(enumerate(values))
+    if args.map:
+        if any(name in MOTOR_TORQUE + ("speed",) for name, _ in fixed):
+            parser.error("speed and the motor torque are the map's axes, not fixed parameters")
+        if not args.torques or not all(f > 0 for f in args.torques):
+            parser.error("--torques needs fractions > 0 of the paper's torque")
+        paper = paper_motor_torque(args.fmu)
+        # Torque level by torque level, speeds ascending: the Rust example's order.
+        cells = [(level, k) for level in range(len(args.torques)) for k in range(len(values))]
+        indexed = [(n, {"T_p": args.torques[level] * paper, "speed": values[k]})
+                   for n, (level, k) in enumerate(cells)]
+    else:
+        indexed = [(k, {args.param: v}) for k, v in enumerate(values)]
     chunk = max(args.chunk, 1)
     chunks = [indexed[k:k + chunk] for k in range(0, len(indexed), chunk)]
     fmu = Path(args.fmu).read_bytes() if args.ship_fmu else str(Path(args.fmu).resolve())
@@ -284,7 +319,7 @@ def main(argv=None):
         started = time.perf_counter()
         if args.ship_fmu:
             [fmu] = client.scatter([fmu], broadcast=True)
-        futures = [client.submit(run_chunk, fmu, c, fixed, args.param, plan, pure=False)
+        futures = [client.submit(run_chunk, fmu, c, fixed, plan, pure=False)
                    for c in chunks]
         done = 0
         points = []
@@ -302,15 +337,26 @@ def main(argv=None):
             cluster.close()
 
     points.sort(key=lambda p: p["index"])
-    column = column_name(args.param)
-    write_statistics(points, column, args.out / "statistics.csv")
-    write_poincare(points, column, args.out / "poincare.csv")
-    if not args.no_figures:
-        write_figures(points, args.param, points[0]["b_n"], args.out)
+    if args.map:
+        for p in points:
+            level, k = cells[p["index"]]
+            p.update(speed_point=k, torque_level=level, torque_fraction=args.torques[level],
+                     motor_torque=p["swept"]["T_p"])
+        write_map(points, args.out / "operating_map.csv")
+        if not args.no_figures:
+            write_map_figure(points, paper, args.out / "operating_map.png")
+    else:
+        for p in points:
+            p["value"] = p["swept"][args.param]
+        column = column_name(args.param)
+        write_statistics(points, column, args.out / "statistics.csv")
+        write_poincare(points, column, args.out / "poincare.csv")
+        if not args.no_figures:
+            write_figures(points, args.param, points[0]["b_n"], args.out)
     simulated = sum(p["simulated_seconds"] for p in points)
     print(json.dumps({
-        "benchmark": "sweep_dask",
-        "param": args.param,
+        "benchmark": "operating_map_dask" if args.map else "sweep_dask",
+        "param": "speed x T_p" if args.map else args.param,
         "points": len(points),
         "tasks": len(chunks),
         "workers": workers,
