@@ -138,8 +138,15 @@ class Slave:
         self.fmu.exitInitializationMode()
 
     def stop(self):
+        """Ends this point's instance; the library stays loaded for the next point.
+
+        fmpy's freeInstance also unloads the library, after which the next point's
+        instantiate would call into unmapped code (a segmentation fault)."""
         self.fmu.terminate()
-        self.fmu.freeInstance()
+        self.fmu.fmi2FreeInstance(self.fmu.component)
+
+    def close(self):
+        self.fmu.freeLibrary()
 
 
 def run_point(slave, settings, plan):
@@ -229,12 +236,15 @@ def run_chunk(fmu, chunk, fixed, plan):
         unzip_dir = extract(str(fmu_path), unzipdir=str(work / "fmu"))
         slave = Slave(str(fmu_path), unzip_dir, f"sweep-{chunk[0][0]}")
         out = []
-        for index, swept in chunk:
-            settings = dict(fixed)
-            settings.update(swept)
-            point = run_point(slave, settings, plan)
-            point.update(index=index, swept=swept)
-            out.append(point)
+        try:
+            for index, swept in chunk:
+                settings = dict(fixed)
+                settings.update(swept)
+                point = run_point(slave, settings, plan)
+                point.update(index=index, swept=swept)
+                out.append(point)
+        finally:
+            slave.close()
         return out
     finally:
         shutil.rmtree(work, ignore_errors=True)

@@ -1,7 +1,8 @@
 """`examples/sweep_dask.py --map` on a LocalCluster of 2 workers against the Rust
 operating map (`examples/operating_map`, built by `cargo test` beside the FMU).
 
-A reduced map, 3 speeds x 3 torque levels from their own equilibria: the call sequences
+A reduced map, 3 speeds x 3 torque levels from their own equilibria, two points per
+Dask task (one FMU library, an instance per point): the call sequences
 are the same, so every column of operating_map.csv must agree to round-off
 (docs/sweeps.md, "The operating map").
 """
@@ -50,8 +51,9 @@ def maps(fmu_path, work_dir):
     rust_out = work_dir / "operating-map-rust"
     dask_out = work_dir / "operating-map-dask"
     run([str(rust_map_binary(fmu_path)), "--out", str(rust_out)] + MAP, "the Rust map")
+    # Two points per task: the second instance of a task's FMU must equal a fresh one.
     run([sys.executable, str(REPO / "examples" / "sweep_dask.py"), "--fmu", fmu_path, "--map",
-         "--workers", "2", "--out", str(dask_out)] + MAP, "sweep_dask.py --map")
+         "--workers", "2", "--chunk", "2", "--out", str(dask_out)] + MAP, "sweep_dask.py --map")
     return rust_out, dask_out
 
 
