@@ -264,7 +264,7 @@ def main(argv=None):
     parser.add_argument("--param", default="speed", help="swept parameter (FMI name; speed in rpm)")
     parser.add_argument("--from", dest="start", type=float, default=3000.0)
     parser.add_argument("--to", dest="stop", type=float, default=9000.0)
-    parser.add_argument("--points", type=int, default=200)
+    parser.add_argument("--points", type=int, help="grid points: 200, or 61 speeds with --map")
     parser.add_argument("--first-settle-periods", type=int, default=1000,
                         help="mesh periods settled from the equilibrium before recording")
     parser.add_argument("--record-periods", type=int, default=150)
@@ -291,6 +291,8 @@ def main(argv=None):
 
     from dask.distributed import Client, LocalCluster
 
+    if args.points is None:
+        args.points = 61 if args.map else 200
     if args.out is None:
         args.out = Path("results/operating-map-dask" if args.map else "results/sweep-dask")
     values = grid(args.start, args.stop, args.points)
