@@ -99,7 +99,8 @@ fn map_points_equal_single_runs_at_their_speed_and_torque() {
     }
     // What the map shows: at 0.4 of the paper's torque the 2 um error separates the teeth
     // near the primary resonance (7000 rpm), at 1.2 nowhere; K_v is higher at the light
-    // load at both speeds.
+    // load at both speeds. Measured: separated 0.375 at 0.4 and 7000 rpm (0.25 at
+    // 5000 rpm); K_v 2.12 and 2.27 at 0.4, 1.20 and 1.45 at 1.2.
     let at = |level: usize, point: usize| &points[level * 2 + point];
     assert!(at(0, 1).separated_fraction() > 0.1, "{:?}", at(0, 1));
     assert_eq!(at(1, 0).separated_fraction(), 0.0);
