@@ -1,7 +1,8 @@
 """The files of examples/sweep_dask.py: `statistics.csv`, `poincare.csv` and the figures
 `bifurcation.png` and `dynamic_factor.png`, in the columns and layout of the Rust sweep,
 and with --map `operating_map.csv` and `operating_map.png`, those of
-examples/operating_map (docs/sweeps.md). Only the client writes them, so the workers never import this module.
+examples/operating_map (docs/sweeps.md). Only the client writes them, so the workers never
+import this module.
 """
 
 HELICES = ("left", "right")
