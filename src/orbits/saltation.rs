@@ -2,7 +2,9 @@
 //! perturbation of the state before a switch maps to one after it, when the switching
 //! time moves with the perturbation and the vector field jumps there,
 //!
-//!     S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt).
+//! ```text
+//! S = I + (f+ - f-) grad(g)^T / (grad(g) . f- + dg/dt)
+//! ```
 
 use super::variational::Crossing;
 use crate::model::mesh::SWITCHES_PER_HELIX;
