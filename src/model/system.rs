@@ -113,6 +113,12 @@ impl<'a, const E: usize, const F: bool> GearSystem<'a, E, F> {
         start + rate * Pair::splat(t - r.t0)
     }
 
+    /// `OdeSystem::rhs`, out of line: for the integrator's occasional evaluations.
+    #[inline(never)]
+    fn rhs_out_of_line(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
+        <Self as OdeSystem<N_STATES>>::rhs(self, t, y, dydt)
+    }
+
     /// The right-hand side with friction off its common path, out of line.
     #[cold]
     #[inline(never)]
@@ -162,6 +168,12 @@ impl<const E: usize, const F: bool> OdeSystem<N_STATES> for GearSystem<'_, E, F>
             // Kept for `observe`: the last evaluation of an accepted step is at its end.
             self.last_rhs.set((t, y[N_DOF], loss));
         }
+    }
+
+    /// Out of line (`rhs_out_of_line`): one copy per system, not one per call site.
+    #[inline(always)]
+    fn rhs_apart(&self, t: f64, y: &[f64; N_STATES], dydt: &mut [f64; N_STATES]) {
+        self.rhs_out_of_line(t, y, dydt)
     }
 
     #[inline]

@@ -54,7 +54,7 @@ impl<const N: usize> Integrator<N> {
                     switches: self.switches_here,
                 });
             }
-            sys.rhs(self.t, &self.y, &mut self.f);
+            sys.rhs_apart(self.t, &self.y, &mut self.f);
             self.stats.rhs_evals += 1;
             self.f_valid = true;
             if redefined != 0 {

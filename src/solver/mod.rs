@@ -41,6 +41,13 @@ pub trait OdeSystem<const N: usize> {
     /// (the same bits either way).
     const STAGES_IN_A_LOOP: bool = false;
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
+    /// `rhs` where the integrator needs it once in a while (its first step, after an
+    /// event, at a call's start): a system may give an out-of-line copy, so that only the
+    /// stages inline the right-hand side. The same values as `rhs`.
+    #[inline(always)]
+    fn rhs_apart(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+        self.rhs(t, y, dydt)
+    }
     /// Event functions; the integrator locates the times where one changes sign.
     fn events(&self, _t: f64, _y: &[f64; N], _g: &mut [f64]) {}
     /// The event functions and their time derivatives along the solution (`NaN` where

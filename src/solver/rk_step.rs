@@ -172,7 +172,7 @@ impl<const N: usize> Integrator<N> {
         }
         let y1: [f64; N] = std::array::from_fn(|i| self.y[i] + h0 * self.f[i]);
         let mut f1 = [0.0; N];
-        sys.rhs(self.t + h0, &y1, &mut f1);
+        sys.rhs_apart(self.t + h0, &y1, &mut f1);
         self.stats.rhs_evals += 1;
         let mut diff = [0.0; N];
         for i in 0..N {
