@@ -12,4 +12,5 @@ mod orbits_periodicity;
 mod orbits_refused;
 mod orbits_shooting;
 mod orbits_stability;
+mod orbits_sweep;
 mod support;
