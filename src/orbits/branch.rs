@@ -7,6 +7,10 @@
 //! period 2k starts along the null vector of M + I.
 
 use super::continuation::{Continuation, Point};
+use super::test_functions::{
+    branching_test, critical, doubling_test, fold_test, outer_torus_test, ranked_torus_test, tests,
+    torus_test,
+};
 use super::OrbitError;
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -54,87 +58,6 @@ pub struct Branch {
     /// The parameter's value where a branch of period 2k came back to the period-k
     /// branch.
     pub returned: Option<f64>,
-}
-
-/// The test functions at a point.
-pub(super) struct Tests {
-    fold: f64,
-    doubling: f64,
-    branching: f64,
-    unstable: usize,
-    sequence: Sequence,
-}
-
-/// The switches over an orbit: per helix, the (from, to) mode codes in cyclic order
-/// (`locate::sequence`).
-pub(super) type Sequence = [Vec<(u8, u8)>; 2];
-
-fn tests(p: &Point) -> Tests {
-    let m = &p.orbit.monodromy;
-    let n = m.nrows();
-    Tests {
-        fold: p.tangent[n],
-        doubling: doubling_test(p),
-        branching: branching_test(p),
-        unstable: p
-            .orbit
-            .multipliers
-            .iter()
-            .filter(|m| m.norm() > 1.0)
-            .count(),
-        sequence: super::locate::sequence(p),
-    }
-}
-
-/// det(M + I) = prod (mu_i + 1): changes sign where a real multiplier crosses -1.
-fn doubling_test(p: &Point) -> f64 {
-    let m = &p.orbit.monodromy;
-    (m + DMatrix::identity(m.nrows(), m.ncols())).determinant()
-}
-
-/// det(M - I) = prod (mu_i - 1): changes sign where a real multiplier crosses +1.
-fn branching_test(p: &Point) -> f64 {
-    let m = &p.orbit.monodromy;
-    (m - DMatrix::identity(m.nrows(), m.ncols())).determinant()
-}
-
-/// |mu| - 1 of the complex multiplier nearest the unit circle (1 without one).
-fn torus_test(p: &Point) -> f64 {
-    p.orbit
-        .multipliers
-        .iter()
-        .filter(|m| m.im.abs() > 1e-9)
-        .map(|m| m.norm() - 1.0)
-        .min_by(|x, y| x.abs().total_cmp(&y.abs()))
-        .unwrap_or(1.0)
-}
-
-/// |mu| - 1 of the largest complex multiplier (-1 without one).
-fn outer_torus_test(p: &Point) -> f64 {
-    p.orbit
-        .multipliers
-        .iter()
-        .filter(|m| m.im.abs() > 1e-9)
-        .map(|m| m.norm() - 1.0)
-        .fold(-1.0, f64::max)
-}
-
-fn fold_test(p: &Point) -> f64 {
-    p.tangent[p.tangent.len() - 1]
-}
-
-/// The multiplier nearest to `target` (nearest the unit circle when `None`).
-fn critical(p: &Point, target: Option<Complex<f64>>) -> Complex<f64> {
-    let distance = |m: &Complex<f64>| match target {
-        Some(t) => (m - t).norm(),
-        None => (m.norm() - 1.0).abs(),
-    };
-    p.orbit
-        .multipliers
-        .iter()
-        .copied()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
-        .unwrap_or_default()
 }
 
 impl Continuation {
@@ -223,7 +146,7 @@ impl Continuation {
         let mut found = Vec::new();
         let middle = 0.5 * (self.value(a) + self.value(b));
         let middle_speed = 0.5 * (a.speed + b.speed);
-        let located = |kind, test: fn(&Point) -> f64, ga: f64, gb: f64, target| {
+        let located = |kind, test: &dyn Fn(&Point) -> f64, ga: f64, gb: f64, target| {
             let point = self.locate(a, ds, ga, gb, test, period);
             let at = point.as_ref().unwrap_or(b);
             Bifurcation {
@@ -240,7 +163,7 @@ impl Continuation {
         if fold {
             found.push(located(
                 BifurcationKind::Fold,
-                fold_test,
+                &fold_test,
                 ta.fold,
                 tb.fold,
                 Some(Complex::new(1.0, 0.0)),
@@ -249,7 +172,7 @@ impl Continuation {
         if doubling {
             found.push(located(
                 BifurcationKind::PeriodDoubling,
-                doubling_test,
+                &doubling_test,
                 ta.doubling,
                 tb.doubling,
                 Some(Complex::new(-1.0, 0.0)),
@@ -261,7 +184,7 @@ impl Continuation {
         if !fold && smooth && ta.branching.signum() != tb.branching.signum() {
             found.push(located(
                 BifurcationKind::BranchPoint,
-                branching_test,
+                &branching_test,
                 ta.branching,
                 tb.branching,
                 Some(Complex::new(1.0, 0.0)),
@@ -272,10 +195,12 @@ impl Continuation {
         // may cross within one step, the helices' in-phase and anti-phase pairs).
         let change = ta.unstable.abs_diff(tb.unstable);
         let pairs = if change % 2 == 0 { change / 2 } else { 0 };
-        if !fold && !doubling && smooth && pairs > 0 && crossing.im.abs() > 1e-9 {
+        if !fold && !doubling && smooth && pairs > 1 && crossing.im.abs() > 1e-9 {
+            found.extend(self.pairs_crossing(a, b, ds, period, after, pairs));
+        } else if !fold && !doubling && smooth && pairs > 0 && crossing.im.abs() > 1e-9 {
             let mut ns = located(
                 BifurcationKind::NeimarkSacker,
-                torus_test,
+                &torus_test,
                 torus_test(a),
                 torus_test(b),
                 None,
@@ -291,7 +216,7 @@ impl Continuation {
             if !on_circle(&ns) {
                 ns = located(
                     BifurcationKind::NeimarkSacker,
-                    outer_torus_test,
+                    &outer_torus_test,
                     outer_torus_test(a),
                     outer_torus_test(b),
                     None,
@@ -323,6 +248,53 @@ impl Continuation {
                 after,
             });
         }
+        found
+    }
+
+    /// The Neimark-Sacker points of `pairs` complex pairs that cross the unit circle
+    /// within the step `ds` from `a` to `b`: each located by regula falsi on the modulus
+    /// of its rank among the complex pairs (`ranked_torus_test`), kept where it ends on
+    /// the circle to 1e-6; the pairs not located reported at the step's middle.
+    fn pairs_crossing(
+        &self,
+        a: &Point,
+        b: &Point,
+        ds: f64,
+        period: usize,
+        after: usize,
+        pairs: usize,
+    ) -> Vec<Bifurcation> {
+        let outside = |p: &Point| (0..).take_while(|&r| ranked_torus_test(p, r) > 0.0).count();
+        let (na, nb) = (outside(a), outside(b));
+        let mut found = Vec::new();
+        for rank in na.min(nb)..na.max(nb) {
+            let test = move |p: &Point| ranked_torus_test(p, rank);
+            let point = self.locate(a, ds, test(a), test(b), &test, period);
+            let point = point.filter(|p| test(p).abs() <= 1e-6);
+            let at = point.as_ref().unwrap_or(b);
+            found.push(Bifurcation {
+                kind: BifurcationKind::NeimarkSacker,
+                value: point
+                    .as_ref()
+                    .map_or(0.5 * (self.value(a) + self.value(b)), |p| self.value(p)),
+                speed: point
+                    .as_ref()
+                    .map_or(0.5 * (a.speed + b.speed), |p| p.speed),
+                multiplier: critical(at, None),
+                point,
+                after,
+            });
+        }
+        while found.len() < pairs {
+            let mut unlocated = found.last().cloned().expect("a pair crossed");
+            unlocated.point = None;
+            found.push(unlocated);
+        }
+        found.sort_by(|x, y| {
+            (x.value - self.value(a))
+                .abs()
+                .total_cmp(&(y.value - self.value(a)).abs())
+        });
         found
     }
 

@@ -3,8 +3,12 @@
 //! period doublings, branch points, Neimark-Sacker points), bisection for a change of
 //! the sequence of switches (grazings).
 
-use super::branch::Sequence;
 use super::continuation::{Continuation, Point};
+use super::test_functions::Sequence;
+
+/// Iterations of regula falsi at most (two complex pairs crossing within one step make
+/// the ranked moduli kinked, and Illinois slower).
+const LOCATE_ITERATIONS: usize = 30;
 
 /// Bisections of a grazing's step: its location to 2^-12 of the step.
 const GRAZING_BISECTIONS: usize = 12;
@@ -44,13 +48,13 @@ impl Continuation {
         ds: f64,
         ga: f64,
         gb: f64,
-        test: fn(&Point) -> f64,
+        test: &dyn Fn(&Point) -> f64,
         period: usize,
     ) -> Option<Point> {
         let u = a.unknowns();
         let (mut lo, mut glo, mut hi, mut ghi) = (0.0, ga, ds, gb);
         let mut best: Option<Point> = None;
-        for _ in 0..10 {
+        for _ in 0..LOCATE_ITERATIONS {
             let x = hi - ghi * (hi - lo) / (ghi - glo);
             let p = self
                 .correct(&(&u + &a.tangent * x), &a.tangent, period)

@@ -15,6 +15,7 @@ mod flow;
 mod locate;
 mod saltation;
 mod shooting;
+mod test_functions;
 mod variational;
 mod vibration;
 

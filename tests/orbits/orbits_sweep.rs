@@ -6,60 +6,13 @@
 //! (under the time phase a new w_h at the same t would shift it by dw_h t).
 
 use crate::support::*;
-use double_helical_gear::model::{ContactLaw, Params, Torques};
+use double_helical_gear::model::{ContactLaw, Torques};
 use double_helical_gear::orbits::{BifurcationKind, Continuation, ContinuationSettings};
-use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 /// The sweep's speed step (rpm), its first speed and its number of points.
 const STEP: f64 = 10.0;
 const FIRST: f64 = 5803.0;
 const POINTS: usize = 41;
-/// Mesh periods settled before the first point, before every continued point, recorded.
-const FIRST_SETTLE: usize = 1000;
-const SETTLE: usize = 300;
-const RECORD: usize = 50;
-/// Samples per recorded mesh period.
-const SAMPLES: usize = 32;
-
-/// The largest dynamic factor of the two helices over the recorded periods (32 samples
-/// each) at each speed of `speeds`, in their order, each point continued from the previous.
-fn sweep(speeds: &[f64]) -> Vec<f64> {
-    let options = SolverOptions {
-        rtol: 1e-6,
-        ..SolverOptions::default()
-    };
-    let torques = Torques::default();
-    let mut sim: Option<Simulation> = None;
-    let mut factors = Vec::with_capacity(speeds.len());
-    for &rpm in speeds {
-        let params: Params = paper(rpm, ContactLaw::Paper);
-        let (mut current, settle) = match sim.take() {
-            None => (
-                Simulation::new(params, options, torques, 0.0).unwrap(),
-                FIRST_SETTLE,
-            ),
-            Some(previous) => {
-                let state = previous.continue_at(params.clone()).unwrap().state();
-                let next = Simulation::from_state(params, options, torques, 0.0, state);
-                (next.unwrap(), SETTLE)
-            }
-        };
-        let period = mesh_period(&current);
-        let start = current.time();
-        current.advance_to(start + settle as f64 * period).unwrap();
-        let mut largest = 0.0f64;
-        for n in 1..=RECORD * SAMPLES {
-            let t = start + (settle as f64 + n as f64 / SAMPLES as f64) * period;
-            current.advance_to(t).unwrap();
-            let mesh = current.outputs().mesh;
-            largest = largest.max(mesh[0].dynamic_factor.max(mesh[1].dynamic_factor));
-        }
-        factors.push(largest);
-        sim = Some(current);
-    }
-    factors
-}
-
 /// The index of the largest change of `factors` between neighbours: the jump is between
 /// `index - 1` and `index`.
 fn jump(factors: &[f64]) -> usize {
@@ -112,9 +65,13 @@ fn folds_bracket_the_sweep_jumps() {
 
     let up: Vec<f64> = (0..POINTS).map(|k| FIRST + STEP * k as f64).collect();
     let down: Vec<f64> = up.iter().rev().copied().collect();
+    let factors = |speeds: &[f64]| -> Vec<f64> {
+        let points = sweep(speeds, 1000, 300, 50);
+        points.iter().map(|p| p.largest_factor).collect()
+    };
     let (factors_up, factors_down) = std::thread::scope(|scope| {
-        let up = scope.spawn(|| sweep(&up));
-        let down = scope.spawn(|| sweep(&down));
+        let up = scope.spawn(|| factors(&up));
+        let down = scope.spawn(|| factors(&down));
         (up.join().unwrap(), down.join().unwrap())
     });
     let (j_up, j_down) = (jump(&factors_up), jump(&factors_down));

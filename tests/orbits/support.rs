@@ -112,3 +112,62 @@ pub fn paper_diagram() -> &'static (Continuation, Vec<Branch>) {
         (c, branches)
     })
 }
+
+/// A point of a brute-force sweep (`sweep`).
+pub struct SweepPoint {
+    /// The largest dynamic factor of the two helices over the recorded periods (32
+    /// samples each).
+    pub largest_factor: f64,
+    /// The left mesh's deflection at each recorded period's end (m): the Poincare points.
+    pub poincare: Vec<f64>,
+}
+
+/// A brute-force sweep of the paper's case (`paper` law, time phase, rtol 1e-6) over
+/// `speeds` (rpm) in their order: `first_settle` mesh periods settled from the
+/// equilibrium, then at each speed `settle` periods from the previous point's state
+/// (that of `Simulation::continue_at`, the rolling speeds shifted) with the clock set
+/// back to 0, so that the excitation's phase w_h t carries on, and `record` periods
+/// recorded.
+pub fn sweep(speeds: &[f64], first_settle: usize, settle: usize, record: usize) -> Vec<SweepPoint> {
+    const SAMPLES: usize = 32;
+    let options = SolverOptions {
+        rtol: 1e-6,
+        ..SolverOptions::default()
+    };
+    let torques = Torques::default();
+    let mut sim: Option<Simulation> = None;
+    let mut points = Vec::with_capacity(speeds.len());
+    for &rpm in speeds {
+        let params = paper(rpm, ContactLaw::Paper);
+        let (mut current, periods) = match sim.take() {
+            None => (
+                Simulation::new(params, options, torques, 0.0).unwrap(),
+                first_settle,
+            ),
+            Some(previous) => {
+                let state = previous.continue_at(params.clone()).unwrap().state();
+                let next = Simulation::from_state(params, options, torques, 0.0, state);
+                (next.unwrap(), settle)
+            }
+        };
+        let period = mesh_period(&current);
+        current.advance_to(periods as f64 * period).unwrap();
+        let mut point = SweepPoint {
+            largest_factor: 0.0,
+            poincare: Vec::with_capacity(record),
+        };
+        for n in 1..=record * SAMPLES {
+            let t = (periods as f64 + n as f64 / SAMPLES as f64) * period;
+            current.advance_to(t).unwrap();
+            let mesh = current.outputs().mesh;
+            let largest = mesh[0].dynamic_factor.max(mesh[1].dynamic_factor);
+            point.largest_factor = point.largest_factor.max(largest);
+            if n % SAMPLES == 0 {
+                point.poincare.push(mesh[0].deflection);
+            }
+        }
+        points.push(point);
+        sim = Some(current);
+    }
+    points
+}
