@@ -76,7 +76,7 @@ impl Continuation {
         while branch.points.len() < s.max_points {
             let last = branch.points.last().expect("a start");
             let predicted = last.unknowns() + &last.tangent * ds;
-            let next = match self.correct(&predicted, &last.tangent, period) {
+            let next = match self.correct_from(&predicted, &last.tangent, period, &last.jacobian) {
                 Ok(p) => p,
                 Err(e) => {
                     ds *= 0.5;

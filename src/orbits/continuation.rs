@@ -17,6 +17,10 @@ pub const SPEED_UNIT: f64 = 1000.0 * std::f64::consts::PI / 30.0;
 /// Half-width of the central difference in s (0.1 rpm, or 1e-4 of the torques).
 const PARAMETER_STEP: f64 = 1e-4;
 
+/// Chord iterations at most (the matrix of a neighbouring point held) before Newton's
+/// corrector with the monodromy takes over.
+const CHORD_ITERATIONS: usize = 8;
+
 /// The parameter a branch is continued in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Parameter {
@@ -244,6 +248,52 @@ impl Continuation {
         Ok(self.point(s, orbit, tangent, jacobian))
     }
 
+    /// The corrector of `correct` with chord iterations first: the matrix
+    /// `chord` = [M - I | P_s] of a neighbouring point held and P alone (no variational
+    /// equations) at each iterate, while max |P(r) - r| falls at least by half, to a
+    /// tenth of the tolerance; then `correct` from the best iterate, whose first evaluation at a
+    /// converged iterate gives the monodromy, P_s and the tangent (docs/orbits.md
+    /// section 7).
+    pub fn correct_from(
+        &self,
+        predicted: &DVector<f64>,
+        normal: &DVector<f64>,
+        period: usize,
+        chord: &DMatrix<f64>,
+    ) -> Result<Point, OrbitError> {
+        let n = predicted.len() - 1;
+        let mut system = DMatrix::zeros(n + 1, n + 1);
+        system.view_mut((0, 0), (n, n + 1)).copy_from(chord);
+        system.row_mut(n).copy_from(&normal.transpose());
+        let lu = system.lu();
+        let mut u = predicted.clone();
+        let (mut best, mut last) = (u.clone(), f64::INFINITY);
+        for _ in 0..CHORD_ITERATIONS {
+            let (r, s) = (u.rows(0, n).into_owned(), u[n]);
+            let model = self.model(s)?;
+            let Ok(image) = self.shooting(&model, s).image(&r, period) else {
+                break;
+            };
+            let residual = image - &r;
+            let size = residual.amax();
+            if size > 0.5 * last {
+                break;
+            }
+            (best, last) = (u.clone(), size);
+            if size <= 0.1 * self.settings.tolerance {
+                break;
+            }
+            let mut rhs = DVector::zeros(n + 1);
+            rhs.rows_mut(0, n).copy_from(&(-residual));
+            rhs[n] = -normal.dot(&(&u - predicted));
+            let Some(step) = lu.solve(&rhs) else {
+                break;
+            };
+            u += step;
+        }
+        self.correct_on(&best, predicted, normal, period)
+    }
+
     /// Newton's corrector on the hyperplane through `predicted` normal to `normal`,
     /// then the tangent there (oriented along `normal`).
     pub fn correct(
@@ -252,8 +302,19 @@ impl Continuation {
         normal: &DVector<f64>,
         period: usize,
     ) -> Result<Point, OrbitError> {
+        self.correct_on(predicted, predicted, normal, period)
+    }
+
+    /// Newton's corrector from `start` on the hyperplane through `predicted`.
+    fn correct_on(
+        &self,
+        start: &DVector<f64>,
+        predicted: &DVector<f64>,
+        normal: &DVector<f64>,
+        period: usize,
+    ) -> Result<Point, OrbitError> {
         let n = predicted.len() - 1;
-        let mut u = predicted.clone();
+        let mut u = start.clone();
         for _ in 0..self.settings.max_iterations {
             let (orbit, jacobian) = self.evaluate(&u, period)?;
             let residual = &orbit.image - &orbit.coordinates;

@@ -57,7 +57,7 @@ impl Continuation {
         for _ in 0..LOCATE_ITERATIONS {
             let x = hi - ghi * (hi - lo) / (ghi - glo);
             let p = self
-                .correct(&(&u + &a.tangent * x), &a.tangent, period)
+                .correct_from(&(&u + &a.tangent * x), &a.tangent, period, &a.jacobian)
                 .ok()?;
             let g = test(&p);
             if g.signum() == glo.signum() {
