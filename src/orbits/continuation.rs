@@ -55,6 +55,9 @@ pub struct ContinuationSettings {
     pub max_points: usize,
     /// The flow's relative tolerance and Newton's on |P(r) - r| (state scales).
     pub rtol: f64,
+    /// The relative tolerance of the variational equations, for the monodromy alone
+    /// (P itself from a flow at `rtol`).
+    pub monodromy_rtol: f64,
     pub tolerance: f64,
     /// Most Newton iterations of one corrector.
     pub max_iterations: usize,
@@ -70,6 +73,7 @@ impl Default for ContinuationSettings {
             ds_max: 0.05,
             max_points: 2000,
             rtol: 1e-10,
+            monodromy_rtol: 1e-8,
             tolerance: 1e-9,
             max_iterations: 8,
         }
@@ -209,7 +213,14 @@ impl Continuation {
         let n = u.len() - 1;
         let (r, s) = (u.rows(0, n).into_owned(), u[n]);
         let model = self.model(s)?;
-        let orbit = self.shooting(&model, s).map(&r, period)?;
+        let shooting = self.shooting(&model, s);
+        let variational = Shooting {
+            rtol: self.settings.monodromy_rtol,
+            ..shooting.clone()
+        };
+        let mut orbit = variational.map(&r, period)?;
+        orbit.image = shooting.image(&r, period)?;
+        orbit.residual = (&orbit.image - &r).amax();
         let image = |s: f64| -> Result<DVector<f64>, OrbitError> {
             let m = self.model(s)?;
             self.shooting(&m, s).image(&r, period)

@@ -13,7 +13,7 @@ use double_helical_gear::simulation::{Simulation, SolverOptions};
 /// with `Simulation` (rtol 1e-12) over `period` mesh periods: y(kT) minus the rigid
 /// rolling at kT equals x0 to 1e-8 in the state scales (b_n for a displacement, b_n w_n
 /// for a velocity), stable and unstable orbits alike, with and without contact loss
-/// (measured: 225 rows, 64 unstable, 131 with contact loss, largest gap 9.4e-10).
+/// (measured: 225 rows, 64 unstable, 131 with contact loss, largest gap 1.6e-9 at 4709.81 rpm).
 #[test]
 fn every_row_returns_after_its_period() {
     let (c, branches) = paper_diagram();
