@@ -73,7 +73,7 @@ impl Default for ContinuationSettings {
             ds_max: 0.05,
             max_points: 2000,
             rtol: 1e-10,
-            monodromy_rtol: 1e-8,
+            monodromy_rtol: 1e-6,
             tolerance: 1e-9,
             max_iterations: 8,
         }
