@@ -3,6 +3,7 @@
 //! along the default diagram, stability and periodicity seen in simulation; the grazings
 //! against the permanent-contact boundary; the refused friction.
 
+mod orbits_accuracy;
 mod orbits_band;
 mod orbits_continuation;
 mod orbits_friction;
