@@ -17,9 +17,9 @@ pub const SPEED_UNIT: f64 = 1000.0 * std::f64::consts::PI / 30.0;
 /// Half-width of the central difference in s (0.1 rpm, or 1e-4 of the torques).
 const PARAMETER_STEP: f64 = 1e-4;
 
-/// Chord iterations at most (the matrix of a neighbouring point held) before Newton's
-/// corrector with the monodromy takes over.
-const CHORD_ITERATIONS: usize = 8;
+/// Chord iterations at most (the matrix of a neighbouring point held, with Broyden's
+/// updates) before Newton's corrector with the monodromy takes over.
+const CHORD_ITERATIONS: usize = 10;
 
 /// The parameter a branch is continued in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -260,11 +260,11 @@ impl Continuation {
     }
 
     /// The corrector of `correct` with chord iterations first: the matrix
-    /// `chord` = [M - I | P_s] of a neighbouring point held and P alone (no variational
-    /// equations) at each iterate, while max |P(r) - r| falls at least by half, to a
-    /// tenth of the tolerance; then `correct` from the best iterate, whose first evaluation at a
-    /// converged iterate gives the monodromy, P_s and the tangent (docs/orbits.md
-    /// section 7).
+    /// `chord` = [M - I | P_s] of a neighbouring point held, with Broyden's updates, and
+    /// P alone (no variational equations) at each iterate, while max |P(r) - r| falls at
+    /// least by half, to a tenth of the tolerance; then `correct` from the best iterate,
+    /// whose first evaluation, at a converged iterate, gives the monodromy, P_s and the
+    /// tangent (docs/orbits.md section 7).
     pub fn correct_from(
         &self,
         predicted: &DVector<f64>,
@@ -276,17 +276,19 @@ impl Continuation {
         let mut system = DMatrix::zeros(n + 1, n + 1);
         system.view_mut((0, 0), (n, n + 1)).copy_from(chord);
         system.row_mut(n).copy_from(&normal.transpose());
-        let lu = system.lu();
         let mut u = predicted.clone();
         let (mut best, mut last) = (u.clone(), f64::INFINITY);
+        let mut previous: Option<(DVector<f64>, DVector<f64>)> = None;
         for _ in 0..CHORD_ITERATIONS {
             let (r, s) = (u.rows(0, n).into_owned(), u[n]);
             let model = self.model(s)?;
             let Ok(image) = self.shooting(&model, s).image(&r, period) else {
                 break;
             };
-            let residual = image - &r;
-            let size = residual.amax();
+            let mut residual = DVector::zeros(n + 1);
+            residual.rows_mut(0, n).copy_from(&(image - &r));
+            residual[n] = normal.dot(&(&u - predicted));
+            let size = residual.rows(0, n).amax();
             if size > 0.5 * last {
                 break;
             }
@@ -294,13 +296,17 @@ impl Continuation {
             if size <= 0.1 * self.settings.tolerance {
                 break;
             }
-            let mut rhs = DVector::zeros(n + 1);
-            rhs.rows_mut(0, n).copy_from(&(-residual));
-            rhs[n] = -normal.dot(&(&u - predicted));
-            let Some(step) = lu.solve(&rhs) else {
+            // Broyden's update of the held matrix by the last step and its change of
+            // the residual (the hyperplane's row, exact, stays).
+            if let Some((step, before)) = &previous {
+                let change = &residual - before - &system * step;
+                system += change * step.transpose() / step.norm_squared();
+            }
+            let Some(step) = system.clone().lu().solve(&(-&residual)) else {
                 break;
             };
-            u += step;
+            u += &step;
+            previous = Some((step, residual));
         }
         self.correct_on(&best, predicted, normal, period)
     }
