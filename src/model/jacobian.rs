@@ -44,7 +44,6 @@ impl GearModel {
     /// damping at `t`); with the friction of `friction_in_jacobian` it has its torques'
     /// terms, which depend on the mesh force and the speeds in `y`.
     pub fn jacobian_in(&self, modes: ContactModes, t: f64, y: &[f64; N_STATES]) -> StateMatrix {
-        let c = &self.coeffs;
         let b = self.branches(modes);
         let m = self.meshes_in(t, y, &b);
         let v = N_DOF;
@@ -56,15 +55,7 @@ impl GearModel {
         for i in 0..2 {
             let grad = self.deflection_gradient(i);
             let (dq, dv) = (b.active[i] * b.spring[i] * m.k[i], b.active[i] * m.c[i]);
-            let h = &c.helix[i];
-            for (row, a) in [
-                (PINION[i], c.a_py),
-                (PINION[i] + 1, h.a_pz),
-                (PINION[i] + 2, c.a_pth),
-                (GEAR[i], c.a_gy),
-                (GEAR[i] + 1, h.a_gz),
-                (GEAR[i] + 2, c.a_gth),
-            ] {
+            for (row, a) in self.mesh_force_rows(i) {
                 for (col, g) in grad.iter().enumerate() {
                     j[v + row][col] += a * dq * g;
                     j[v + row][v + col] += a * dv * g;
@@ -81,6 +72,53 @@ impl GearModel {
                 [0, 1].map(|i| b.active[i] * m.c[i]),
             );
         }
+        self.add_supports(&mut j);
+        j
+    }
+
+    /// The acceleration rows (0..12 among the velocities) that helix `i`'s mesh force
+    /// acts on and its coefficient in each (docs/model.md section 4).
+    pub fn mesh_force_rows(&self, i: usize) -> [(usize, f64); 6] {
+        let c = &self.coeffs;
+        let h = &c.helix[i];
+        [
+            (PINION[i], c.a_py),
+            (PINION[i] + 1, h.a_pz),
+            (PINION[i] + 2, c.a_pth),
+            (GEAR[i], c.a_gy),
+            (GEAR[i] + 1, h.a_gz),
+            (GEAR[i] + 2, c.a_gth),
+        ]
+    }
+
+    /// The mesh force's derivatives of each helix in a mode held fixed (docs/orbits.md
+    /// section 2): dF_i/dq = `.0` d_i and dF_i/dv = `.1` d_i, d_i the deflection gradient.
+    pub fn mesh_force_derivatives_in(
+        &self,
+        modes: ContactModes,
+        t: f64,
+        y: &[f64; N_STATES],
+    ) -> [(f64, f64); 2] {
+        let b = self.branches(modes);
+        let m = self.meshes_in(t, y, &b);
+        [0, 1].map(|i| (b.active[i] * b.spring[i] * m.k[i], b.active[i] * m.c[i]))
+    }
+
+    /// The part of `jacobian_in` without the meshes and the friction: the coordinates'
+    /// rows [0 I] and the supports and couplings, the same in every mode and at every time.
+    pub fn support_jacobian(&self) -> StateMatrix {
+        let mut j = [[0.0; N_STATES]; N_STATES];
+        for (k, row) in j.iter_mut().take(N_DOF).enumerate() {
+            row[N_DOF + k] = 1.0;
+        }
+        self.add_supports(&mut j);
+        j
+    }
+
+    /// Adds the supports and couplings to `j` (and, under `torsionalOnly`, clears the
+    /// locked coordinates' rows).
+    fn add_supports(&self, j: &mut StateMatrix) {
+        let (c, v) = (&self.coeffs, N_DOF);
         // Supports and couplings of each body, half i against its partner 1 - i.
         for (base, [ky, cy, kz, cz, klr, clr, kt]) in [
             (PINION, [c.kpy, c.cpy, c.kpz, c.cpz, c.kplr, c.cplr, c.kpt]),
@@ -105,7 +143,6 @@ impl GearModel {
                 }
             }
         }
-        j
     }
 
     /// Whether `jacobian_in` has the friction's terms: `frictionLaw = constant` on a

@@ -4,7 +4,7 @@
 //! state's own steps), the saltation matrix at each switch, and their product.
 
 use super::saltation::{switches, Matrix, Switch};
-use super::variational::{states, Variational, N_AUGMENTED, PHI, TRACE};
+use super::variational::{states, Structure, Variational, N_AUGMENTED, PHI, TRACE};
 use super::OrbitError;
 use crate::model::mesh::N_SWITCHES;
 use crate::model::{ContactModes, GearModel, GearSystem, TorqueRamp, Torques, N_STATES};
@@ -114,6 +114,8 @@ fn flow_in<const F: bool>(
     let mut sys = Variational {
         gear: GearSystem::new(model, ramp, t0, y0).with_events::<N_SWITCHES, F>(),
         crossings: Vec::new(),
+        // Friction's terms and `torsionalOnly`'s cleared rows need the full Jacobian.
+        structure: (!F && !model.params().torsional_only).then(|| Structure::new(model)),
     };
     let mut out = Flow {
         end: *y0,

@@ -7,7 +7,7 @@
 //! are not affine in the state, to the integrator's tolerance).
 
 use crate::model::mesh::N_SWITCHES;
-use crate::model::{ContactModes, GearSystem, N_DOF, N_STATES};
+use crate::model::{ContactModes, GearModel, GearSystem, N_DOF, N_STATES};
 use crate::solver::{Event, OdeSystem};
 
 /// Augmented state: the 24 states, Phi row-major (24 x 24), the integral of tr J.
@@ -33,6 +33,96 @@ pub struct Crossing {
 pub struct Variational<'a, const F: bool = false> {
     pub gear: GearSystem<'a, N_SWITCHES, F>,
     pub crossings: Vec<Crossing>,
+    /// The product J Phi by its structure, without friction (`None`: the full Jacobian).
+    pub structure: Option<Structure>,
+}
+
+/// J without friction, by parts (docs/orbits.md section 3): the supports' acceleration
+/// rows, constant and sparse, and each helix's mesh force, a rank-one term per helix
+/// whose rows are the force's coefficients and whose columns are its derivatives
+/// dq_i d_i (coordinates) and dv_i d_i (velocities).
+pub struct Structure {
+    /// Per acceleration row, its supports' nonzero entries (column, value).
+    supports: Vec<Vec<(usize, f64)>>,
+    support_trace: f64,
+    /// Per helix, the deflection gradient's nonzero entries (coordinate, value), the
+    /// force's rows (acceleration row, coefficient) and sum over them of coefficient
+    /// times gradient (the force's part of tr J per unit dv_i).
+    gradients: [Vec<(usize, f64)>; 2],
+    rows: [[(usize, f64); 6]; 2],
+    trace_per_dv: [f64; 2],
+}
+
+impl Structure {
+    pub fn new(model: &GearModel) -> Self {
+        let j = model.support_jacobian();
+        let supports = (N_DOF..N_STATES)
+            .map(|r| {
+                (0..N_STATES)
+                    .filter(|&k| j[r][k] != 0.0)
+                    .map(|k| (k, j[r][k]))
+                    .collect()
+            })
+            .collect();
+        let gradients = [0, 1].map(|i| {
+            let g = model.deflection_gradient(i);
+            (0..N_DOF)
+                .filter(|&k| g[k] != 0.0)
+                .map(|k| (k, g[k]))
+                .collect::<Vec<_>>()
+        });
+        let rows = [0, 1].map(|i| model.mesh_force_rows(i));
+        let trace_per_dv = [0, 1].map(|i| {
+            let g = model.deflection_gradient(i);
+            rows[i].iter().map(|&(r, a)| a * g[r]).sum()
+        });
+        Structure {
+            supports,
+            support_trace: (0..N_STATES).map(|r| j[r][r]).sum(),
+            gradients,
+            rows,
+            trace_per_dv,
+        }
+    }
+
+    /// The acceleration rows of J Phi into `out` (Phi's and `out`'s rows 12..24) and tr J,
+    /// with the meshes' derivatives `d` (`GearModel::mesh_force_derivatives_in`).
+    fn product(&self, d: [(f64, f64); 2], phi: &[f64], out: &mut [f64]) -> f64 {
+        let row_of = |m: &[f64], r: usize| -> [f64; N_STATES] {
+            m[r * N_STATES..(r + 1) * N_STATES]
+                .try_into()
+                .expect("a row")
+        };
+        for (r, entries) in self.supports.iter().enumerate() {
+            let mut row = [0.0; N_STATES];
+            for &(k, a) in entries {
+                let src = row_of(phi, k);
+                for (o, p) in row.iter_mut().zip(src) {
+                    *o += a * p;
+                }
+            }
+            out[(N_DOF + r) * N_STATES..(N_DOF + r + 1) * N_STATES].copy_from_slice(&row);
+        }
+        let mut trace = self.support_trace;
+        for (i, (dq, dv)) in d.into_iter().enumerate() {
+            // The force's row: dF_i/dy Phi.
+            let mut w = [0.0; N_STATES];
+            for &(k, g) in &self.gradients[i] {
+                let (q, v) = (row_of(phi, k), row_of(phi, N_DOF + k));
+                for c in 0..N_STATES {
+                    w[c] += dq * g * q[c] + dv * g * v[c];
+                }
+            }
+            for &(r, a) in &self.rows[i] {
+                let row = &mut out[(N_DOF + r) * N_STATES..(N_DOF + r + 1) * N_STATES];
+                for (o, x) in row.iter_mut().zip(w) {
+                    *o += a * x;
+                }
+            }
+            trace += dv * self.trace_per_dv[i];
+        }
+        trace
+    }
 }
 
 /// The first 24 components of an augmented state.
@@ -48,11 +138,19 @@ impl<const F: bool> OdeSystem<N_AUGMENTED> for Variational<'_, F> {
         let mut dx = [0.0; N_STATES];
         self.gear.rhs(t, x, &mut dx);
         dydt[..N_STATES].copy_from_slice(&dx);
-        let j = self.gear.model.jacobian_in(self.gear.modes(), t, x);
         let phi = &y[PHI..TRACE];
         let out = &mut dydt[PHI..TRACE];
         // The coordinates' rows: d(q)/dt = v, so their rows of J Phi are Phi's velocity rows.
         out[..N_DOF * N_STATES].copy_from_slice(&phi[N_DOF * N_STATES..]);
+        if let Some(structure) = &self.structure {
+            let d = self
+                .gear
+                .model
+                .mesh_force_derivatives_in(self.gear.modes(), t, x);
+            dydt[TRACE] = structure.product(d, phi, out);
+            return;
+        }
+        let j = self.gear.model.jacobian_in(self.gear.modes(), t, x);
         for r in N_DOF..N_STATES {
             let row = &mut out[r * N_STATES..(r + 1) * N_STATES];
             row.fill(0.0);

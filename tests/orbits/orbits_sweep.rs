@@ -33,7 +33,7 @@ fn jump(factors: &[f64]) -> usize {
 /// between the two sweep speeds around the corresponding fold: the up sweep at the fold
 /// of the lower branch, the down sweep at the fold of the upper branch (measured: folds
 /// 6094.22 and 5948.57 rpm, jumps between 6093 and 6103 rpm, largest dynamic factor
-/// 1.861 to 2.925, and between 5953 and 5943 rpm, 2.784 to 1.571; about 13 s).
+/// 1.861 to 2.925, and between 5953 and 5943 rpm, 2.784 to 1.571).
 #[test]
 fn folds_bracket_the_sweep_jumps() {
     let rpm = RPM;
