@@ -193,3 +193,68 @@ impl<const F: bool> OdeSystem<N_AUGMENTED> for Variational<'_, F> {
         changed
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ContactLaw, ContactMode, MeshPhase, Params, Torques};
+
+    /// The structured J Phi (docs/orbits.md section 3) against the product with the full
+    /// `jacobian_in`, and its tr J against the Jacobian's trace: every law, every pair of
+    /// the modes a law has, with stagger and a transmission error, at two times, for a
+    /// Phi with all entries nonzero: to 1e-12 of the largest entry (measured 5.7e-16).
+    #[test]
+    fn structured_product_is_the_full_one() {
+        use ContactMode::*;
+        for (law, modes) in [
+            (ContactLaw::Paper, vec![Drive, Separated, Back]),
+            (ContactLaw::KelvinVoigt, vec![Drive, Separated, Back]),
+            (
+                ContactLaw::NoTension,
+                vec![Drive, Separated, Back, DriveReleased, BackReleased],
+            ),
+        ] {
+            let params = Params {
+                mesh_phase: MeshPhase::Time,
+                contact_law: law,
+                phi_k_r: 0.7,
+                e_a_l: 2e-6,
+                ..Params::default()
+            };
+            let model = GearModel::loaded(params, Some(Torques::default().motor)).unwrap();
+            let structure = Structure::new(&model);
+            let mut overall = 0.0f64;
+            let y: [f64; N_STATES] = std::array::from_fn(|k| 1e-6 * (k as f64 + 1.0));
+            let phi: Vec<f64> = (0..N_STATES * N_STATES)
+                .map(|k| 1.0 + ((k * 7919) % 1000) as f64 * 1e-3)
+                .collect();
+            for &a in &modes {
+                for &b in &modes {
+                    for t in [1.3e-4, 4.1e-4] {
+                        let j = model.jacobian_in([a, b], t, &y);
+                        let mut out = vec![0.0; N_STATES * N_STATES];
+                        let d = model.mesh_force_derivatives_in([a, b], t, &y);
+                        let trace = structure.product(d, &phi, &mut out);
+                        let (mut worst, mut largest) = (0.0f64, 0.0f64);
+                        for r in N_DOF..N_STATES {
+                            for c in 0..N_STATES {
+                                let full: f64 =
+                                    (0..N_STATES).map(|k| j[r][k] * phi[k * N_STATES + c]).sum();
+                                worst = worst.max((full - out[r * N_STATES + c]).abs());
+                                largest = largest.max(full.abs());
+                            }
+                        }
+                        assert!(worst <= 1e-12 * largest, "{law:?} {a:?} {b:?}: {worst:e}");
+                        overall = overall.max(worst / largest);
+                        let full_trace: f64 = (0..N_STATES).map(|r| j[r][r]).sum();
+                        assert!(
+                            (trace - full_trace).abs() <= 1e-12 * full_trace.abs(),
+                            "{law:?} {a:?} {b:?}: {trace} {full_trace}"
+                        );
+                    }
+                }
+            }
+            println!("{law:?}: J Phi to {overall:.1e} of its largest entry");
+        }
+    }
+}
