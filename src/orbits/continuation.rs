@@ -17,6 +17,10 @@ pub const SPEED_UNIT: f64 = 1000.0 * std::f64::consts::PI / 30.0;
 /// Half-width of the central difference in s (0.1 rpm, or 1e-4 of the torques).
 const PARAMETER_STEP: f64 = 1e-4;
 
+/// Chord iterations at most (the matrix of a neighbouring point held, with Broyden's
+/// updates) before Newton's corrector with the monodromy takes over.
+const CHORD_ITERATIONS: usize = 10;
+
 /// The parameter a branch is continued in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Parameter {
@@ -51,6 +55,9 @@ pub struct ContinuationSettings {
     pub max_points: usize,
     /// The flow's relative tolerance and Newton's on |P(r) - r| (state scales).
     pub rtol: f64,
+    /// The relative tolerance of the variational equations, for the monodromy alone
+    /// (P itself from a flow at `rtol`).
+    pub monodromy_rtol: f64,
     pub tolerance: f64,
     /// Most Newton iterations of one corrector.
     pub max_iterations: usize,
@@ -66,6 +73,7 @@ impl Default for ContinuationSettings {
             ds_max: 0.05,
             max_points: 2000,
             rtol: 1e-10,
+            monodromy_rtol: 1e-6,
             tolerance: 1e-9,
             max_iterations: 8,
         }
@@ -205,7 +213,14 @@ impl Continuation {
         let n = u.len() - 1;
         let (r, s) = (u.rows(0, n).into_owned(), u[n]);
         let model = self.model(s)?;
-        let orbit = self.shooting(&model, s).map(&r, period)?;
+        let shooting = self.shooting(&model, s);
+        let variational = Shooting {
+            rtol: self.settings.monodromy_rtol,
+            ..shooting.clone()
+        };
+        let mut orbit = variational.map(&r, period)?;
+        orbit.image = shooting.image(&r, period)?;
+        orbit.residual = (&orbit.image - &r).amax();
         let image = |s: f64| -> Result<DVector<f64>, OrbitError> {
             let m = self.model(s)?;
             self.shooting(&m, s).image(&r, period)
@@ -244,6 +259,58 @@ impl Continuation {
         Ok(self.point(s, orbit, tangent, jacobian))
     }
 
+    /// The corrector of `correct` with chord iterations first: the matrix
+    /// `chord` = [M - I | P_s] of a neighbouring point held, with Broyden's updates, and
+    /// P alone (no variational equations) at each iterate, while max |P(r) - r| falls at
+    /// least by half, to a tenth of the tolerance; then `correct` from the best iterate,
+    /// whose first evaluation, at a converged iterate, gives the monodromy, P_s and the
+    /// tangent (docs/orbits.md section 7).
+    pub fn correct_from(
+        &self,
+        predicted: &DVector<f64>,
+        normal: &DVector<f64>,
+        period: usize,
+        chord: &DMatrix<f64>,
+    ) -> Result<Point, OrbitError> {
+        let n = predicted.len() - 1;
+        let mut system = DMatrix::zeros(n + 1, n + 1);
+        system.view_mut((0, 0), (n, n + 1)).copy_from(chord);
+        system.row_mut(n).copy_from(&normal.transpose());
+        let mut u = predicted.clone();
+        let (mut best, mut last) = (u.clone(), f64::INFINITY);
+        let mut previous: Option<(DVector<f64>, DVector<f64>)> = None;
+        for _ in 0..CHORD_ITERATIONS {
+            let (r, s) = (u.rows(0, n).into_owned(), u[n]);
+            let model = self.model(s)?;
+            let Ok(image) = self.shooting(&model, s).image(&r, period) else {
+                break;
+            };
+            let mut residual = DVector::zeros(n + 1);
+            residual.rows_mut(0, n).copy_from(&(image - &r));
+            residual[n] = normal.dot(&(&u - predicted));
+            let size = residual.rows(0, n).amax();
+            if size > 0.5 * last {
+                break;
+            }
+            (best, last) = (u.clone(), size);
+            if size <= 0.1 * self.settings.tolerance {
+                break;
+            }
+            // Broyden's update of the held matrix by the last step and its change of
+            // the residual (the hyperplane's row, exact, stays).
+            if let Some((step, before)) = &previous {
+                let change = &residual - before - &system * step;
+                system += change * step.transpose() / step.norm_squared();
+            }
+            let Some(step) = system.clone().lu().solve(&(-&residual)) else {
+                break;
+            };
+            u += &step;
+            previous = Some((step, residual));
+        }
+        self.correct_on(&best, predicted, normal, period)
+    }
+
     /// Newton's corrector on the hyperplane through `predicted` normal to `normal`,
     /// then the tangent there (oriented along `normal`).
     pub fn correct(
@@ -252,8 +319,19 @@ impl Continuation {
         normal: &DVector<f64>,
         period: usize,
     ) -> Result<Point, OrbitError> {
+        self.correct_on(predicted, predicted, normal, period)
+    }
+
+    /// Newton's corrector from `start` on the hyperplane through `predicted`.
+    fn correct_on(
+        &self,
+        start: &DVector<f64>,
+        predicted: &DVector<f64>,
+        normal: &DVector<f64>,
+        period: usize,
+    ) -> Result<Point, OrbitError> {
         let n = predicted.len() - 1;
-        let mut u = predicted.clone();
+        let mut u = start.clone();
         for _ in 0..self.settings.max_iterations {
             let (orbit, jacobian) = self.evaluate(&u, period)?;
             let residual = &orbit.image - &orbit.coordinates;

@@ -3,6 +3,8 @@
 //! along the default diagram, stability and periodicity seen in simulation; the grazings
 //! against the permanent-contact boundary; the refused friction.
 
+mod orbits_accuracy;
+mod orbits_band;
 mod orbits_continuation;
 mod orbits_friction;
 mod orbits_grazing;
@@ -12,4 +14,5 @@ mod orbits_periodicity;
 mod orbits_refused;
 mod orbits_shooting;
 mod orbits_stability;
+mod orbits_sweep;
 mod support;
