@@ -1,7 +1,7 @@
 //! Periodic orbits of the gear pair in speed, with their stability (docs/orbits.md).
 //!
 //!     cargo run --release --example orbits -- [--from 3000 --to 9000 --torque 1
-//!         --law paper --max-period 4 --out results/orbits]
+//!         --law paper --max-period 4 --out results/orbits --sweep-step 15 | --no-sweep]
 //!     cargo run --release --example orbits -- --param torque --speed 6700
 //!         [--from 0.05 --to 1]
 //!
@@ -9,10 +9,12 @@
 //! simulation settles on), continued by pseudo-arclength in speed (or in the torque
 //! level at `--speed`), and the branches of period 2, 4, ... born at its period
 //! doublings. Writes to `--out`: `branches.csv` (one row per point),
-//! `bifurcations.json`, `frequency_response.png`.
+//! `bifurcations.json`, `frequency_response.png` (with a brute-force up and down sweep
+//! through `Simulation` drawn over the branches, `--sweep-step` rpm apart).
 
 mod figure;
 mod output;
+mod sweep;
 
 use clap::{Parser, ValueEnum};
 use double_helical_gear::model::{ContactLaw, MeshPhase, Params, Torques};
@@ -63,6 +65,13 @@ struct Args {
     max_points: usize,
     #[arg(long, default_value = "results/orbits")]
     out: PathBuf,
+    /// The speed step (rpm) of the brute-force up and down sweeps drawn over the branches
+    /// (`--param speed` only).
+    #[arg(long, default_value_t = 15.0)]
+    sweep_step: f64,
+    /// No brute-force sweeps.
+    #[arg(long)]
+    no_sweep: bool,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -127,11 +136,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rows = output::rows(&base, torques, &branches)?;
     output::write_csv(&args.out.join("branches.csv"), &rows)?;
     output::write_json(&args.out.join("bifurcations.json"), &branches, &args)?;
+    let sweeps = if args.no_sweep || args.param != Param::Speed {
+        Vec::new()
+    } else {
+        if !(args.sweep_step > 0.0) {
+            return Err(format!("--sweep-step must be > 0, got {}", args.sweep_step).into());
+        }
+        let swept = sweep::up_and_down(&base, torques, from, to, args.sweep_step)?;
+        eprintln!(
+            "sweeps up and down: {} points each ({:.1} s)",
+            swept[0].len(),
+            started.elapsed().as_secs_f64()
+        );
+        swept.to_vec()
+    };
     figure::register_fonts()?;
     figure::frequency_response(
         &args.out.join("frequency_response.png"),
         &rows,
         &branches,
+        &sweeps,
         args.param,
     )?;
     println!(
