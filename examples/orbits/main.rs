@@ -139,7 +139,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sweeps = if args.no_sweep || args.param != Param::Speed {
         Vec::new()
     } else {
-        if !(args.sweep_step > 0.0) {
+        if args.sweep_step.is_nan() || args.sweep_step <= 0.0 {
             return Err(format!("--sweep-step must be > 0, got {}", args.sweep_step).into());
         }
         let swept = sweep::up_and_down(&base, torques, from, to, args.sweep_step)?;
