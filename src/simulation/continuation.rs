@@ -3,12 +3,14 @@
 //! previous one reached (which is what makes jumps and hysteresis visible).
 
 use super::{fingerprint, SimError, Simulation, H_MIN_PER_NATURAL_TIME};
-use crate::model::{GearModel, GEAR, N_DOF, N_STATES, PINION, ROTATION};
+use crate::model::{GearModel, MeshPhase, TorqueRamp, GEAR, N_DOF, N_STATES, PINION, ROTATION};
 use crate::solver::{Integrator, Settings, SolverState};
 
 impl Simulation {
     /// A simulation that continues this one at the same time, with the same torques and
-    /// solver options, under `params` (validated; on error nothing is built).
+    /// solver options, under `params` (validated; on error nothing is built). Under
+    /// `meshPhase = time` with a new mesh frequency the time is instead t w_h,old /
+    /// w_h,new, where the excitation has the phase it had (docs/sweeps.md).
     ///
     /// Every displacement and every vibratory velocity is kept; only the rigid rolling
     /// changes: the pinion halves' angular velocities shift by the change of nominal speed
@@ -40,7 +42,23 @@ impl Simulation {
             h_min: H_MIN_PER_NATURAL_TIME / model.geometry().w_n,
             max_steps_per_call: old.max_steps_per_call,
         };
-        let t = self.time();
+        // Under the time phase the excitation's phase w_h t carries on across the speed
+        // step (a rig's speed changes, its mesh phase does not jump): the clock moves to
+        // t w_h,old / w_h,new, and a torque ramp restarts there from its present value.
+        let (t, inputs) = if self.model.params().mesh_phase == MeshPhase::Time
+            && model.params().mesh_phase == MeshPhase::Time
+            && model.geometry().w_h != old_geometry.w_h
+        {
+            let t = self.time() * old_geometry.w_h / model.geometry().w_h;
+            let inputs = TorqueRamp {
+                t0: t,
+                start: self.inputs.at(self.time()),
+                rate: self.inputs.rate,
+            };
+            (t, inputs)
+        } else {
+            (self.time(), self.inputs)
+        };
         let mut integrator =
             Integrator::new(settings, t, y).map_err(|e| SimError::Initial(e.to_string()))?;
         let previous = self.integrator.state();
@@ -64,7 +82,7 @@ impl Simulation {
         Ok(Simulation {
             model,
             integrator,
-            inputs: self.inputs,
+            inputs,
             modes,
             spur,
             last_work: None,

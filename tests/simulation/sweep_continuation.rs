@@ -1,7 +1,7 @@
 //! `Simulation::continue_at`, the step from one sweep point to the next: it must keep
 //! every displacement and vibratory velocity and change only the rigid rolling speed.
 
-use double_helical_gear::model::{MeshStiffness, Params, Torques, GEAR, N_DOF, PINION};
+use double_helical_gear::model::{MeshPhase, MeshStiffness, Params, Torques, GEAR, N_DOF, PINION};
 use double_helical_gear::simulation::{SimError, Simulation, SolverOptions};
 use std::f64::consts::PI;
 
@@ -137,4 +137,58 @@ fn continue_at_in_iso6336() {
     next.advance_to(t0 + 0.01).expect("runs at 5300 rpm");
     let speed = next.outputs().pinion_speed;
     assert!((speed - rpm(5300.0)).abs() < 1e-3 * rpm(5300.0));
+}
+
+/// Under `meshPhase = time` the excitation is a function of the time alone, w_h t: the
+/// step to a new speed keeps its phase (the clock moves to t w_h,old / w_h,new), so the
+/// stiffness does not jump (the force does, a little: the transmission error's rate
+/// scales with w_h), and the time phase's sweep stays on
+/// its branch (docs/sweeps.md). Before, the phase jumped by (w_h,new - w_h,old) t.
+#[test]
+fn continue_at_keeps_the_time_phase_of_the_excitation() {
+    let timed = |speed_rpm: f64| Params {
+        speed: rpm(speed_rpm),
+        mesh_phase: MeshPhase::Time,
+        e_a_l: 2e-6,
+        e_a_r: 2e-6,
+        ..Params::default()
+    };
+    let mut sim = Simulation::new(
+        timed(5000.0),
+        SolverOptions::default(),
+        Torques::default(),
+        0.0,
+    )
+    .unwrap();
+    // 20.3 mesh periods: mid-period, where a phase slip changes the stiffness.
+    sim.advance_to(20.3 * 2.0 * PI / (30.0 * rpm(5000.0)))
+        .unwrap();
+    let next = sim.continue_at(timed(5300.0)).expect("continuation");
+    let ratio = next.geometry().w_h / sim.geometry().w_h;
+    assert!((ratio - 5300.0 / 5000.0).abs() < 1e-15);
+    assert!(
+        (next.time() * next.geometry().w_h - sim.time() * sim.geometry().w_h).abs()
+            <= 1e-12 * sim.time() * sim.geometry().w_h,
+        "phase {} against {}",
+        next.time() * next.geometry().w_h,
+        sim.time() * sim.geometry().w_h
+    );
+    let (a, b) = (sim.outputs(), next.outputs());
+    for i in 0..2 {
+        assert_eq!(a.mesh[i].deflection, b.mesh[i].deflection);
+        assert!(
+            (a.mesh[i].stiffness - b.mesh[i].stiffness).abs() <= 1e-9 * a.mesh[i].stiffness,
+            "helix {i}: stiffness {} against {}",
+            b.mesh[i].stiffness,
+            a.mesh[i].stiffness
+        );
+    }
+    // Another parameter at the same speed keeps the time.
+    let same_speed = sim
+        .continue_at(Params {
+            k_ma: 0.3 * Params::default().k_mn,
+            ..timed(5000.0)
+        })
+        .unwrap();
+    assert_eq!(same_speed.time(), sim.time());
 }
