@@ -21,6 +21,10 @@ use crate::codec::{Reader, Writer};
 /// runs when the CPU has it. The arguments are written once for both copies.
 macro_rules! avx_dispatch {
     ($dispatch:ident, $avx:ident => $body:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        // Without the AVX branch (targets other than x86-64) the dispatcher is a bare
+        // call, and inlined it would copy the whole stepping loop into each of its three
+        // callers: aarch64's library 1,250,472 B with it, 1,052,144 B without.
+        #[cfg_attr(not(target_arch = "x86_64"), inline(never))]
         fn $dispatch<S: OdeSystem<N>>(&mut self, $($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx") {
