@@ -3,8 +3,8 @@
 //! points against a brute-force down sweep through `Simulation`.
 
 use crate::support::*;
-use double_helical_gear::model::{ContactLaw, Torques};
-use double_helical_gear::orbits::{BifurcationKind, Continuation, ContinuationSettings};
+use double_helical_gear::model::ContactLaw;
+use double_helical_gear::orbits::BifurcationKind;
 
 /// The sweep's speed step (rpm), its first speed and its number of points.
 const STEP: f64 = 25.0;
@@ -27,22 +27,7 @@ const POINTS: usize = 21;
 #[test]
 fn scattered_band_begins_at_a_neimark_sacker_point() {
     let rpm = RPM;
-    let settings = ContinuationSettings {
-        from: 4480.0 * rpm,
-        to: 4960.0 * rpm,
-        max_points: 150,
-        ..ContinuationSettings::default()
-    };
-    let continuation = Continuation::new(
-        paper(4950.0, ContactLaw::Paper),
-        Torques::default(),
-        settings,
-    )
-    .unwrap();
-    let guess = continuation.settled(4950.0 * rpm).unwrap();
-    let first = continuation
-        .first_point(&guess, 4950.0 * rpm, 1, false)
-        .unwrap();
+    let (continuation, first) = paper_start(4480.0, 4960.0, 150, 4950.0, false);
     let speeds: Vec<f64> = (0..POINTS).map(|k| FIRST - STEP * k as f64).collect();
     let (branch, points) = std::thread::scope(|scope| {
         let down = scope.spawn(|| sweep(&speeds, 1000, 300, 100));

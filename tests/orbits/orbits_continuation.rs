@@ -71,23 +71,7 @@ fn linear_branch_tangent_is_the_harmonic_derivative() {
 #[test]
 fn fold_is_located_where_a_multiplier_is_one() {
     let rpm = RPM;
-    let settings = ContinuationSettings {
-        from: 6000.0 * rpm,
-        to: 6200.0 * rpm,
-        max_points: 60,
-        ..ContinuationSettings::default()
-    };
-    let continuation = Continuation::new(
-        paper(6000.0, ContactLaw::Paper),
-        Torques::default(),
-        settings,
-    )
-    .unwrap();
-    let guess = continuation.settled(6000.0 * rpm).unwrap();
-    let first = continuation
-        .first_point(&guess, 6000.0 * rpm, 1, true)
-        .unwrap();
-    let branch = continuation.follow(first, 1);
+    let branch = paper_branch(6000.0, 6200.0, 60);
     let fold = branch
         .bifurcations
         .iter()
@@ -213,23 +197,7 @@ fn period_doubling_is_located_and_switched() {
 #[test]
 fn neimark_sacker_points_and_grazing_are_located() {
     let rpm = RPM;
-    let settings = ContinuationSettings {
-        from: 4500.0 * rpm,
-        to: 4800.0 * rpm,
-        max_points: 120,
-        ..ContinuationSettings::default()
-    };
-    let continuation = Continuation::new(
-        paper(4500.0, ContactLaw::Paper),
-        Torques::default(),
-        settings,
-    )
-    .unwrap();
-    let guess = continuation.settled(4500.0 * rpm).unwrap();
-    let first = continuation
-        .first_point(&guess, 4500.0 * rpm, 1, true)
-        .unwrap();
-    let branch = continuation.follow(first, 1);
+    let branch = paper_branch(4500.0, 4800.0, 120);
     let of = |kind| {
         branch
             .bifurcations

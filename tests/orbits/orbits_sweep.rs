@@ -6,8 +6,7 @@
 //! (under the time phase a new w_h at the same t would shift it by dw_h t).
 
 use crate::support::*;
-use double_helical_gear::model::{ContactLaw, Torques};
-use double_helical_gear::orbits::{BifurcationKind, Branch, Continuation, ContinuationSettings};
+use double_helical_gear::orbits::{BifurcationKind, Branch};
 
 /// The sweep's speed step (rpm).
 const STEP: f64 = 10.0;
@@ -35,25 +34,12 @@ fn folds_and_jumps(
     first: f64,
     points: usize,
 ) -> (Branch, Vec<f64>, [f64; 2], [f64; 2]) {
-    let rpm = RPM;
-    let settings = ContinuationSettings {
-        from: from * rpm,
-        to: to * rpm,
-        max_points: 150,
-        ..ContinuationSettings::default()
-    };
-    let continuation =
-        Continuation::new(paper(from, ContactLaw::Paper), Torques::default(), settings).unwrap();
-    let guess = continuation.settled(from * rpm).unwrap();
-    let start = continuation
-        .first_point(&guess, from * rpm, 1, true)
-        .unwrap();
-    let branch = continuation.follow(start, 1);
+    let branch = paper_branch(from, to, 150);
     let folds: Vec<f64> = branch
         .bifurcations
         .iter()
         .filter(|b| b.kind == BifurcationKind::Fold)
-        .map(|b| b.speed / rpm)
+        .map(|b| b.speed / RPM)
         .collect();
     assert_eq!(folds.len(), 2, "{folds:?}; {}", branch.end);
 

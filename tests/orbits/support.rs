@@ -4,7 +4,7 @@ use double_helical_gear::model::{
     ContactLaw, ContactMode, GearModel, MeshPhase, Params, Torques, N_STATES,
 };
 use double_helical_gear::orbits::{
-    Branch, Continuation, ContinuationSettings, VibrationCoordinates,
+    Branch, Continuation, ContinuationSettings, Point, VibrationCoordinates,
 };
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -111,6 +111,42 @@ pub fn paper_diagram() -> &'static (Continuation, Vec<Branch>) {
         let branches = c.diagram(4, &mut |_| {}).unwrap();
         (c, branches)
     })
+}
+
+/// The continuation of the paper's case (`paper` law, time phase, the paper's torques)
+/// over `from..to` rpm, at most `max_points` points, and its first period-1 point, the
+/// orbit the simulation settles on at `start` rpm, the branch to be followed up in
+/// speed (`upward`) or down.
+pub fn paper_start(
+    from: f64,
+    to: f64,
+    max_points: usize,
+    start: f64,
+    upward: bool,
+) -> (Continuation, Point) {
+    let settings = ContinuationSettings {
+        from: from * RPM,
+        to: to * RPM,
+        max_points,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(
+        paper(start, ContactLaw::Paper),
+        Torques::default(),
+        settings,
+    )
+    .unwrap();
+    let guess = continuation.settled(start * RPM).unwrap();
+    let first = continuation
+        .first_point(&guess, start * RPM, 1, upward)
+        .unwrap();
+    (continuation, first)
+}
+
+/// The paper's case's period-1 branch followed up in speed from `from` to `to` rpm.
+pub fn paper_branch(from: f64, to: f64, max_points: usize) -> Branch {
+    let (continuation, first) = paper_start(from, to, max_points, from, true);
+    continuation.follow(first, 1)
 }
 
 /// A point of a brute-force sweep (`sweep`).
