@@ -1,19 +1,21 @@
-//! How many steps an exponential integrator would need (issue: the stiff integrator,
-//! docs/decisions.md "A stiff-aware integrator"): y' = A y + N(t, y), A the supports'
+//! How many steps an exponential integrator would need, and what its products cost
+//! (docs/decisions.md, "A stiff-aware integrator"): y' = A y + N(t, y), A the supports'
 //! constant linear part (`GearModel::support_jacobian`), or that and the mean mesh in
-//! contact, N the rest of the right-hand side. Fourth-order exponential Runge-Kutta methods (Cox-Matthews and Krogstad) at a
-//! fixed step of T_mesh / m, their phi functions from one matrix exponential of an
-//! augmented matrix, against `dopri5` at rtol 1e-4, 1e-6 and 1e-8 from the same state, all
-//! measured against `dopri5` at rtol 1e-12: the largest error of either helix's mesh force
-//! at the mesh periods' ends, in F_st. A probe of the method's accuracy per step, not an
-//! integrator: no error control, no events (cases in permanent contact).
+//! contact, N the rest of the right-hand side. Two fourth-order exponential Runge-Kutta
+//! methods (Cox-Matthews and Krogstad) at a fixed step of T_mesh / m, their phi
+//! functions from one matrix exponential of an augmented matrix, against `dopri5` at
+//! rtol 1e-4, 1e-6 and 1e-8 from the same state, all measured against `dopri5` at rtol
+//! 1e-12: the largest error of either helix's mesh force at the mesh periods' ends, in
+//! F_st. The last line times Krogstad's step with dense products against `dopri5`. A
+//! probe, not an integrator: no error control, no events (cases in permanent contact).
 //!
 //!     cargo run --release --example exponential_probe -- [speed_rpm] [periods]
 
 use double_helical_gear::model::{GearModel, Params, Torques, N_STATES};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use std::f64::consts::PI;
+use std::time::Instant;
 
 type State = [f64; N_STATES];
 
@@ -174,7 +176,93 @@ fn main() {
         run_methods(
             &probe, split, &params, torques, &y0, periods, period, &error,
         );
+        if split == "supports_and_mean_mesh" {
+            timed(&probe, &params, &y0, period);
+        }
     }
+}
+
+/// Krogstad's step on stack matrices, with its weights' matrices formed once.
+struct Stack {
+    e_half: SMatrix<f64, N_STATES, N_STATES>,
+    p1_half: SMatrix<f64, N_STATES, N_STATES>,
+    p2_half: SMatrix<f64, N_STATES, N_STATES>,
+    e: SMatrix<f64, N_STATES, N_STATES>,
+    p1: SMatrix<f64, N_STATES, N_STATES>,
+    p2: SMatrix<f64, N_STATES, N_STATES>,
+    b1: SMatrix<f64, N_STATES, N_STATES>,
+    b23: SMatrix<f64, N_STATES, N_STATES>,
+    b4: SMatrix<f64, N_STATES, N_STATES>,
+    a: SMatrix<f64, N_STATES, N_STATES>,
+}
+
+/// CPU of the fixed-step method with dense 24 x 24 products against `dopri5` (1 ms
+/// calls, rtol 1e-6) over the same simulated time: an upper bound on what the products
+/// cost, before any use of N's two mesh directions.
+fn timed(p: &Probe, params: &Params, y0: &State, period: f64) {
+    let m = 24;
+    let h = period / m as f64;
+    let stack =
+        |d: &DMatrix<f64>| SMatrix::<f64, N_STATES, N_STATES>::from_iterator(d.iter().copied());
+    let (half, full) = (phis(&(&p.a * (h / 2.0))), phis(&(&p.a * h)));
+    let k = Stack {
+        e_half: stack(&half[0]),
+        p1_half: stack(&half[1]) * (h / 2.0),
+        p2_half: stack(&half[2]) * h,
+        e: stack(&full[0]),
+        p1: stack(&full[1]) * h,
+        p2: stack(&full[2]) * (2.0 * h),
+        b1: stack(&(&full[1] - 3.0 * &full[2] + 4.0 * &full[3])) * h,
+        b23: stack(&(2.0 * &full[2] - 4.0 * &full[3])) * h,
+        b4: stack(&(-&full[2] + 4.0 * &full[3])) * h,
+        a: stack(&p.a),
+    };
+    let n = |t: f64, y: &SVector<f64, N_STATES>| {
+        let mut f = [0.0; N_STATES];
+        p.model.rhs(t, &y.data.0[0], p.torques, &mut f);
+        SVector::<f64, N_STATES>::from_column_slice(&f) - k.a * y
+    };
+    let seconds = 0.2;
+    let steps = (seconds / h).round() as usize;
+    let mut best = [f64::INFINITY; 2];
+    let mut last = [0.0; 2];
+    for _ in 0..5 {
+        let clock = Instant::now();
+        let mut u = SVector::<f64, N_STATES>::from_column_slice(y0);
+        for j in 0..steps {
+            let t = j as f64 * h;
+            let n1 = n(t, &u);
+            let (eh, e) = (k.e_half * u, k.e * u);
+            let a = eh + k.p1_half * n1;
+            let n2 = n(t + h / 2.0, &a);
+            let b = a + k.p2_half * (n2 - n1);
+            let n3 = n(t + h / 2.0, &b);
+            let c = e + k.p1 * n1 + k.p2 * (n3 - n1);
+            let n4 = n(t + h, &c);
+            u = e + k.b1 * n1 + k.b23 * (n2 + n3) + k.b4 * n4;
+        }
+        best[0] = best[0].min(clock.elapsed().as_secs_f64());
+        last[0] = u[0];
+        let clock = Instant::now();
+        let options = SolverOptions {
+            rtol: 1e-6,
+            ..SolverOptions::default()
+        };
+        let mut sim = Simulation::from_state(params.clone(), options, p.torques, 0.0, *y0).unwrap();
+        for call in 1..=(seconds / 1e-3).round() as usize {
+            sim.advance_to(call as f64 * 1e-3).unwrap();
+        }
+        best[1] = best[1].min(clock.elapsed().as_secs_f64());
+        last[1] = sim.state()[0];
+    }
+    println!(
+        "{{\"timed\":\"krogstad_dense_24_per_period\",\"simulated_s\":{seconds},\"krogstad_s_per_s\":{:.4},\"dopri5_s_per_s\":{:.4},\"ratio\":{:.2},\"y0_end\":[{:e},{:e}]}}",
+        best[0] / seconds,
+        best[1] / seconds,
+        best[1] / best[0],
+        last[0],
+        last[1]
+    );
 }
 
 #[allow(clippy::too_many_arguments)]
