@@ -10,6 +10,8 @@
 //! same numbers. Writes `operating_map.csv` and `operating_map.png` to `--out`; prints one
 //! JSON benchmark line. See docs/sweeps.md, "The operating map".
 
+#[path = "../sweep/cli.rs"]
+mod cli;
 #[allow(dead_code)] // the sweep's engine, parts of it used by the sweep example only
 #[path = "../sweep/engine.rs"]
 mod engine;
@@ -23,8 +25,6 @@ mod parameters;
 mod statistics;
 
 use clap::Parser;
-use double_helical_gear::simulation::SolverOptions;
-use engine::Plan;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -46,24 +46,9 @@ struct Args {
     /// Motor torque levels, as fractions of the paper's motor torque (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = TORQUES)]
     torques: Vec<f64>,
-    /// Mesh periods settled from the equilibrium before recording.
-    #[arg(long, default_value_t = 1000)]
-    first_settle_periods: usize,
-    /// Mesh periods recorded per point.
-    #[arg(long, default_value_t = 150)]
-    record_periods: usize,
-    /// Samples per mesh period for the statistics.
-    #[arg(long, default_value_t = 32)]
-    samples_per_period: usize,
-    /// A fixed parameter, NAME=VALUE with its FMI name (repeatable; not the torque).
-    #[arg(long = "set", value_parser = parameters::parse_assignment)]
-    fixed: Vec<(String, String)>,
-    /// Solver relative tolerance (solver.rtol).
-    #[arg(long, default_value_t = 1e-6)]
-    rtol: f64,
-    /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    threads: usize,
+    /// Settling, recording, fixed parameters (not the torque or the speed), tolerance.
+    #[command(flatten)]
+    recording: cli::Recording,
     #[arg(long, default_value = "results/operating_map")]
     out: PathBuf,
     /// Skip the PNG figure.
@@ -73,7 +58,7 @@ struct Args {
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut base = parameters::Case::default();
-    for (name, value) in &args.fixed {
+    for (name, value) in &args.recording.fixed {
         if ["T_p", "motorTorque", "speed"].contains(&name.as_str()) {
             return Err(format!("{name} is an axis of the map, not a fixed parameter").into());
         }
@@ -84,21 +69,9 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     let paper_torque = base.torques.motor;
     let speeds = engine::grid(args.from, args.to, args.points);
-    let plan = Plan {
-        settle_periods: 0,
-        first_settle_periods: args.first_settle_periods,
-        record_periods: args.record_periods,
-        samples_per_period: args.samples_per_period,
-        options: SolverOptions {
-            rtol: args.rtol,
-            ..SolverOptions::default()
-        },
-    };
-    if args.threads > 0 {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(args.threads)
-            .build_global()?;
-    }
+    // Every point starts from its own equilibrium: nothing continues.
+    let plan = args.recording.plan(0);
+    args.recording.set_threads()?;
     std::fs::create_dir_all(&args.out)?;
 
     let total = speeds.len() * args.torques.len();

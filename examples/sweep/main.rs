@@ -9,6 +9,7 @@
 //! `poincare.csv`, `bifurcation.png`, `dynamic_factor.png`; prints one JSON benchmark
 //! line. See docs/sweeps.md.
 
+mod cli;
 mod engine;
 mod figures;
 mod output;
@@ -16,8 +17,7 @@ mod parameters;
 mod statistics;
 
 use clap::{Parser, ValueEnum};
-use double_helical_gear::simulation::SolverOptions;
-use engine::{Direction, Plan};
+use engine::Direction;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -60,24 +60,8 @@ struct Args {
     /// Mesh periods settled before recording a point that continues from the previous.
     #[arg(long, default_value_t = 300)]
     settle_periods: usize,
-    /// Mesh periods settled before recording a point that starts from the equilibrium.
-    #[arg(long, default_value_t = 1000)]
-    first_settle_periods: usize,
-    /// Mesh periods recorded per point (one Poincare point per period).
-    #[arg(long, default_value_t = 150)]
-    record_periods: usize,
-    /// Samples per mesh period for the statistics.
-    #[arg(long, default_value_t = 32)]
-    samples_per_period: usize,
-    /// A fixed parameter, NAME=VALUE with its FMI name (repeatable).
-    #[arg(long = "set", value_parser = parameters::parse_assignment)]
-    fixed: Vec<(String, String)>,
-    /// Solver relative tolerance (solver.rtol).
-    #[arg(long, default_value_t = 1e-6)]
-    rtol: f64,
-    /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    threads: usize,
+    #[command(flatten)]
+    recording: cli::Recording,
     #[arg(long, default_value = "results/sweep")]
     out: PathBuf,
     /// Skip the PNG figures.
@@ -95,7 +79,7 @@ fn x_label(param: &str) -> String {
 
 fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut base = parameters::Case::default();
-    for (name, value) in &args.fixed {
+    for (name, value) in &args.recording.fixed {
         base = parameters::set(&base, name, value)?;
     }
     // Checks the name before any work, and that the swept parameter is numeric.
@@ -113,21 +97,8 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             .collect(),
     };
     let segments = engine::segments(values.len(), &directions, args.segments);
-    let plan = Plan {
-        settle_periods: args.settle_periods,
-        first_settle_periods: args.first_settle_periods,
-        record_periods: args.record_periods,
-        samples_per_period: args.samples_per_period,
-        options: SolverOptions {
-            rtol: args.rtol,
-            ..SolverOptions::default()
-        },
-    };
-    if args.threads > 0 {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(args.threads)
-            .build_global()?;
-    }
+    let plan = args.recording.plan(args.settle_periods);
+    args.recording.set_threads()?;
     std::fs::create_dir_all(&args.out)?;
 
     let total: usize = segments.iter().map(|s| s.points.len()).sum();
