@@ -2,7 +2,7 @@
 //! simulation of the orbit) and the bifurcations as JSON.
 
 use double_helical_gear::model::{Params, Torques, N_STATES};
-use double_helical_gear::orbits::{Branch, SPEED_UNIT};
+use double_helical_gear::orbits::{BifurcationKind, Branch, SPEED_UNIT};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use std::io::Write;
 use std::path::Path;
@@ -112,13 +112,35 @@ pub fn write_json(
     branches: &[Branch],
     args: &impl std::fmt::Debug,
 ) -> std::io::Result<()> {
+    // The branches a bifurcation joins: its own, and at a period doubling the branch of
+    // twice the period born there, or coming back there (the doubling nearest to its
+    // return, as `Continuation::diagram` marks it).
+    let doubling_nearest = |b: usize, value: f64| {
+        let parent = &branches[b];
+        (0..parent.bifurcations.len())
+            .filter(|&k| parent.bifurcations[k].kind == BifurcationKind::PeriodDoubling)
+            .min_by(|&i, &j| {
+                let d = |k: usize| (parent.bifurcations[k].value - value).abs();
+                d(i).total_cmp(&d(j))
+            })
+    };
+    let joins = |b: usize, k: usize| -> Vec<usize> {
+        let children = branches.iter().enumerate().filter(|(_, c)| {
+            c.born_at == Some((b, k))
+                || (c.born_at.is_some_and(|(parent, _)| parent == b)
+                    && c.returned
+                        .is_some_and(|r| doubling_nearest(b, r) == Some(k)))
+        });
+        std::iter::once(b).chain(children.map(|(c, _)| c)).collect()
+    };
     let bifurcations: Vec<_> = branches
         .iter()
         .enumerate()
         .flat_map(|(b, branch)| {
-            branch.bifurcations.iter().map(move |f| {
+            branch.bifurcations.iter().enumerate().map(move |(k, f)| {
                 serde_json::json!({
                     "branch": b,
+                    "joins": joins(b, k),
                     "period": branch.period,
                     "kind": f.kind,
                     "speed_rpm": f.speed / SPEED_UNIT * 1000.0,
@@ -134,7 +156,18 @@ pub fn write_json(
     let ends: Vec<_> = branches
         .iter()
         .enumerate()
-        .map(|(b, branch)| serde_json::json!({"branch": b, "period": branch.period, "points": branch.points.len(), "end": branch.end}))
+        .map(|(b, branch)| {
+            serde_json::json!({
+                "branch": b,
+                "period": branch.period,
+                "points": branch.points.len(),
+                "end": branch.end,
+                "born_at": branch.born_at.map(|(parent, k)| serde_json::json!({
+                    "branch": parent,
+                    "bifurcation": k,
+                })),
+            })
+        })
         .collect();
     let doc = serde_json::json!({
         "arguments": format!("{args:?}"),

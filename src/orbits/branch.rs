@@ -58,6 +58,9 @@ pub struct Branch {
     /// The parameter's value where a branch of period 2k came back to the period-k
     /// branch.
     pub returned: Option<f64>,
+    /// Where a branch of period 2k was born (`Continuation::diagram`): the index of its
+    /// period-k branch and of the period doubling among that branch's bifurcations.
+    pub born_at: Option<(usize, usize)>,
 }
 
 impl Continuation {
@@ -71,6 +74,7 @@ impl Continuation {
             bifurcations: Vec::new(),
             end: format!("{} points", s.max_points),
             returned: None,
+            born_at: None,
         };
         let mut ds = s.ds;
         while branch.points.len() < s.max_points {

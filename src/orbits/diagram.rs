@@ -51,11 +51,13 @@ impl Continuation {
                     b.period,
                     b.bifurcations
                         .iter()
-                        .filter(|f| f.kind == BifurcationKind::PeriodDoubling)
-                        .filter_map(|f| f.point.clone())
+                        .enumerate()
+                        .filter(|(_, f)| f.kind == BifurcationKind::PeriodDoubling)
+                        .filter_map(|(i, f)| Some((i, f.point.clone()?)))
                         .collect(),
                 )
             };
+            let parent = next;
             next += 1;
             if 2 * period > max_period {
                 continue;
@@ -67,13 +69,14 @@ impl Continuation {
                 if visited[k] {
                     continue;
                 }
-                let at = doublings[k].clone();
+                let (bifurcation, at) = doublings[k].clone();
                 match self.doubled(&at, period) {
                     Ok(start) => {
-                        let b = self.follow(start, 2 * period);
+                        let mut b = self.follow(start, 2 * period);
+                        b.born_at = Some((parent, bifurcation));
                         if let Some(speed) = b.returned {
                             let nearest = (0..doublings.len()).min_by(|&i, &j| {
-                                let d = |i: usize| (self.value(&doublings[i]) - speed).abs();
+                                let d = |i: usize| (self.value(&doublings[i].1) - speed).abs();
                                 d(i).total_cmp(&d(j))
                             });
                             if let Some(i) = nearest {
@@ -89,6 +92,7 @@ impl Continuation {
                             points: Vec::new(),
                             bifurcations: Vec::new(),
                             returned: None,
+                            born_at: Some((parent, bifurcation)),
                             end: format!(
                                 "not started at the doubling at {}: {e}",
                                 self.describe(self.value(&at))

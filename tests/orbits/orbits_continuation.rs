@@ -296,3 +296,40 @@ fn torque_level_branch_is_the_harmonic_solution() {
     assert!(worst_point < 1e-8, "{worst_point:e}");
     assert!(worst_tangent < 1e-5, "{worst_tangent:e}");
 }
+
+/// `diagram` records where each branch of twice the period is born: the paper's case
+/// from 13200 to 13500 rpm has two period doublings (near 13332 and 13420 rpm), and each
+/// period-2 branch names its period-1 branch and the doubling it starts from, its first
+/// orbit within 1 rpm of that doubling (`bifurcations.json`'s `joins`, docs/orbits.md
+/// section 8).
+#[test]
+fn the_diagram_says_where_each_doubled_branch_is_born() {
+    let settings = ContinuationSettings {
+        from: 13200.0 * RPM,
+        to: 13500.0 * RPM,
+        max_points: 60,
+        ..ContinuationSettings::default()
+    };
+    let continuation = Continuation::new(
+        paper(13200.0, ContactLaw::Paper),
+        Torques::default(),
+        settings,
+    )
+    .unwrap();
+    let branches = continuation.diagram(2, &mut |_| {}).unwrap();
+    assert_eq!(branches[0].born_at, None);
+    let doubled: Vec<_> = branches.iter().filter(|b| b.period == 2).collect();
+    assert_eq!(doubled.len(), 2, "{} branches", branches.len());
+    for b in doubled {
+        let (parent, k) = b.born_at.expect("born at a doubling");
+        let at = &branches[parent].bifurcations[k];
+        assert_eq!(branches[parent].period, 1);
+        assert_eq!(at.kind, BifurcationKind::PeriodDoubling);
+        let first = b.points[0].speed / RPM;
+        println!(
+            "period 2 from {first:.3} rpm, doubling at {:.3} rpm",
+            at.speed / RPM
+        );
+        assert!((first - at.speed / RPM).abs() < 1.0);
+    }
+}
