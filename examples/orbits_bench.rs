@@ -7,12 +7,15 @@
 //! case through `Simulation`, 200 points up and 200 down (30.2 rpm apart; 1000 mesh
 //! periods settled before the first point, 300 before each next, 150 recorded with 32
 //! samples each, rtol 1e-6, as `examples/sweep` runs by default, docs/sweeps.md), each
-//! point from the previous one's state with the clock set back to 0 (the time phase
-//! carried on). CPU seconds of the process, one thread.
+//! point from the previous one's state (`Simulation::continue_at`, the time phase carried
+//! on; `examples/orbits/sweep.rs`). CPU seconds of the process, one thread.
+
+#[allow(dead_code)] // the example's sweeps; their parallel pair is the example's
+#[path = "orbits/sweep.rs"]
+mod sweep;
 
 use double_helical_gear::model::{ContactLaw, MeshPhase, Params, Torques};
 use double_helical_gear::orbits::{Continuation, ContinuationSettings};
-use double_helical_gear::simulation::{Simulation, SolverOptions};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -34,42 +37,6 @@ fn paper(rpm: f64) -> Params {
         contact_law: ContactLaw::Paper,
         ..Params::default()
     }
-}
-
-/// One direction of the sweep over `speeds` (rpm): the largest dynamic factor of each
-/// point, and the simulated seconds.
-fn sweep(speeds: &[f64]) -> Result<(Vec<f64>, f64), Box<dyn std::error::Error>> {
-    const SAMPLES: usize = 32;
-    let options = SolverOptions {
-        rtol: 1e-6,
-        ..SolverOptions::default()
-    };
-    let torques = Torques::default();
-    let (mut sim, mut simulated): (Option<Simulation>, f64) = (None, 0.0);
-    let mut factors = Vec::with_capacity(speeds.len());
-    for &rpm in speeds {
-        let params = paper(rpm);
-        let (mut current, settle) = match sim.take() {
-            None => (Simulation::new(params, options, torques, 0.0)?, 1000),
-            Some(previous) => {
-                let state = previous.continue_at(params.clone())?.state();
-                let next = Simulation::from_state(params, options, torques, 0.0, state)?;
-                (next, 300)
-            }
-        };
-        let period = 2.0 * std::f64::consts::PI / current.geometry().w_h;
-        current.advance_to(settle as f64 * period)?;
-        let mut largest = 0.0f64;
-        for n in 1..=150 * SAMPLES {
-            current.advance_to((settle as f64 + n as f64 / SAMPLES as f64) * period)?;
-            let mesh = current.outputs().mesh;
-            largest = largest.max(mesh[0].dynamic_factor.max(mesh[1].dynamic_factor));
-        }
-        factors.push(largest);
-        simulated += current.time();
-        sim = Some(current);
-    }
-    Ok((factors, simulated))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -101,8 +68,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         let down: Vec<f64> = up.iter().rev().copied().collect();
         let start = cpu_seconds();
-        let (_, simulated_up) = sweep(&up)?;
-        let (_, simulated_down) = sweep(&down)?;
+        // One thread: the two directions one after the other, as the CPU is the figure.
+        let simulated_up =
+            sweep::sweep(&paper(3000.0), Torques::default(), &up, 150)?.simulated_seconds;
+        let simulated_down =
+            sweep::sweep(&paper(3000.0), Torques::default(), &down, 150)?.simulated_seconds;
         let sweep_cpu = cpu_seconds() - start;
         line["sweep_points"] = 400.into();
         line["sweep_cpu_seconds"] = sweep_cpu.into();

@@ -142,13 +142,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if args.sweep_step.is_nan() || args.sweep_step <= 0.0 {
             return Err(format!("--sweep-step must be > 0, got {}", args.sweep_step).into());
         }
-        let swept = sweep::up_and_down(&base, torques, from, to, args.sweep_step)?;
+        let speeds = sweep::speeds(from, to, args.sweep_step);
+        let swept = sweep::up_and_down(&base, torques, &speeds, 50)?;
         eprintln!(
             "sweeps up and down: {} points each ({:.1} s)",
-            swept[0].len(),
+            speeds.len(),
             started.elapsed().as_secs_f64()
         );
-        swept.to_vec()
+        swept.map(|s| s.points).to_vec()
     };
     figure::register_fonts()?;
     figure::frequency_response(

@@ -22,7 +22,7 @@ const POINTS: usize = 21;
 /// until it falls onto the lower branch above the fold at 4514.6 rpm (measured: the
 /// Neimark-Sacker points at 4913.347 and 4908.483 rpm, |mu| - 1 of 3e-9 and 6e-9,
 /// multipliers 0.768010 +- 0.640438i and 0.771381 +- 0.636374i; the sweep periodic at
-/// 4925 rpm, spread 9.4e-8 b_n, scattered from 4900 to 4575 rpm, 2.7e-2 to 1.1e-1 b_n,
+/// 4925 rpm, spread 9.3e-8 b_n, scattered from 4900 to 4575 rpm, 2.7e-2 to 1.1e-1 b_n,
 /// periodic again from 4550 rpm, 7.5e-7 b_n).
 #[test]
 fn scattered_band_begins_at_a_neimark_sacker_point() {

@@ -1,9 +1,8 @@
 //! The continuation against the brute-force sweep (docs/orbits.md section 8): the folds
 //! of the paper's case bracket the jumps of an up and a down sweep through `Simulation`,
-//! each point continued from the previous one's final state (the state of
-//! `Simulation::continue_at`, as `examples/sweep` does, docs/sweeps.md), with the clock
-//! set back to 0 at a mesh period's end so that the excitation's phase w_h t carries on
-//! (under the time phase a new w_h at the same t would shift it by dw_h t).
+//! each point continued from the previous one's final state by `Simulation::continue_at`,
+//! as `examples/sweep` does (docs/sweeps.md), which keeps the excitation's phase w_h t
+//! under the time phase.
 
 use crate::support::*;
 use double_helical_gear::orbits::{BifurcationKind, Branch};
@@ -101,7 +100,7 @@ fn folds_bracket_the_sweep_jumps() {
 /// quasi-periodic motion of the scattered band above the unstable upper branch. The down
 /// sweep rides that motion, not a periodic orbit, and falls back to the lower branch where
 /// it ends, above the second fold, where the upper period-1 orbit is unstable (measured:
-/// up between 4743 and 4753 rpm, 1.742 to 3.513; down between 4563 and 4553 rpm, 3.384
+/// up between 4743 and 4753 rpm, 1.742 to 3.513; down between 4563 and 4553 rpm, 3.383
 /// to 1.436; the upper orbits around it, at 4546.24 and 4570.71 rpm, |mu_max| 1.121 and
 /// 1.150).
 #[test]

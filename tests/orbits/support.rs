@@ -161,9 +161,8 @@ pub struct SweepPoint {
 /// A brute-force sweep of the paper's case (`paper` law, time phase, rtol 1e-6) over
 /// `speeds` (rpm) in their order: `first_settle` mesh periods settled from the
 /// equilibrium, then at each speed `settle` periods from the previous point's state
-/// (that of `Simulation::continue_at`, the rolling speeds shifted) with the clock set
-/// back to 0, so that the excitation's phase w_h t carries on, and `record` periods
-/// recorded.
+/// (`Simulation::continue_at`: the rolling speeds shifted, the excitation's phase w_h t
+/// carried on), and `record` periods recorded.
 pub fn sweep(speeds: &[f64], first_settle: usize, settle: usize, record: usize) -> Vec<SweepPoint> {
     const SAMPLES: usize = 32;
     let options = SolverOptions {
@@ -180,20 +179,16 @@ pub fn sweep(speeds: &[f64], first_settle: usize, settle: usize, record: usize) 
                 Simulation::new(params, options, torques, 0.0).unwrap(),
                 first_settle,
             ),
-            Some(previous) => {
-                let state = previous.continue_at(params.clone()).unwrap().state();
-                let next = Simulation::from_state(params, options, torques, 0.0, state);
-                (next.unwrap(), settle)
-            }
+            Some(previous) => (previous.continue_at(params).unwrap(), settle),
         };
-        let period = mesh_period(&current);
-        current.advance_to(periods as f64 * period).unwrap();
+        let (t0, period) = (current.time(), mesh_period(&current));
+        current.advance_to(t0 + periods as f64 * period).unwrap();
         let mut point = SweepPoint {
             largest_factor: 0.0,
             poincare: Vec::with_capacity(record),
         };
         for n in 1..=record * SAMPLES {
-            let t = (periods as f64 + n as f64 / SAMPLES as f64) * period;
+            let t = t0 + (periods as f64 + n as f64 / SAMPLES as f64) * period;
             current.advance_to(t).unwrap();
             let mesh = current.outputs().mesh;
             let largest = mesh[0].dynamic_factor.max(mesh[1].dynamic_factor);
