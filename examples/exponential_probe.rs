@@ -56,42 +56,47 @@ enum Method {
     Krogstad,
 }
 
+/// e^(hA/2) and its phi functions, those of hA, and the final stage weights (`weights`).
+struct Matrices {
+    half: [DMatrix<f64>; 4],
+    full: [DMatrix<f64>; 4],
+    weights: [DMatrix<f64>; 3],
+}
+
 /// One fixed step of a fourth-order exponential Runge-Kutta method.
-fn step(
-    p: &Probe,
-    method: Method,
-    half: &[DMatrix<f64>; 4],
-    full: &[DMatrix<f64>; 4],
-    h: f64,
-    t: f64,
-    u: &DVector<f64>,
-) -> DVector<f64> {
+fn step(p: &Probe, method: Method, m: &Matrices, h: f64, t: f64, u: &DVector<f64>) -> DVector<f64> {
+    let (half, full) = (&m.half, &m.full);
     let n1 = p.nonlinear(t, u);
     let e_half_u = &half[0] * u;
     let a = &e_half_u + (h / 2.0) * (&half[1] * &n1);
     let n2 = p.nonlinear(t + h / 2.0, &a);
-    let (b, c) = match method {
+    let (n3, c) = match method {
         Method::CoxMatthews => {
             let b = &e_half_u + (h / 2.0) * (&half[1] * &n2);
             let n3 = p.nonlinear(t + h / 2.0, &b);
             let c = &half[0] * &a + (h / 2.0) * (&half[1] * (2.0 * &n3 - &n1));
-            (b, c)
+            (n3, c)
         }
         Method::Krogstad => {
             let b = &a + h * (&half[2] * (&n2 - &n1));
             let n3 = p.nonlinear(t + h / 2.0, &b);
             let c = &full[0] * u + h * (&full[1] * &n1) + 2.0 * h * (&full[2] * (&n3 - &n1));
-            (b, c)
+            (n3, c)
         }
     };
-    let n3 = p.nonlinear(t + h / 2.0, &b);
     let n4 = p.nonlinear(t + h, &c);
-    let (f1, f2, f3) = (
+    let [b1, b23, b4] = &m.weights;
+    &full[0] * u + h * (b1 * n1 + b23 * (n2 + n3) + b4 * n4)
+}
+
+/// The weights phi_1 - 3 phi_2 + 4 phi_3, 2 phi_2 - 4 phi_3 (the two middle stages) and
+/// -phi_2 + 4 phi_3 of both methods, from the phi functions of h A.
+fn weights(full: &[DMatrix<f64>; 4]) -> [DMatrix<f64>; 3] {
+    [
         &full[1] - 3.0 * &full[2] + 4.0 * &full[3],
         2.0 * &full[2] - 4.0 * &full[3],
         -&full[2] + 4.0 * &full[3],
-    );
-    &full[0] * u + h * (f1 * n1 + f2 * (n2 + n3) + f3 * n4)
+    ]
 }
 
 fn forces(params: &Params, torques: Torques, t: f64, y: State) -> [f64; 2] {
@@ -205,6 +210,7 @@ fn timed(p: &Probe, params: &Params, y0: &State, period: f64) {
     let stack =
         |d: &DMatrix<f64>| SMatrix::<f64, N_STATES, N_STATES>::from_iterator(d.iter().copied());
     let (half, full) = (phis(&(&p.a * (h / 2.0))), phis(&(&p.a * h)));
+    let b = weights(&full);
     let k = Stack {
         e_half: stack(&half[0]),
         p1_half: stack(&half[1]) * (h / 2.0),
@@ -212,9 +218,9 @@ fn timed(p: &Probe, params: &Params, y0: &State, period: f64) {
         e: stack(&full[0]),
         p1: stack(&full[1]) * h,
         p2: stack(&full[2]) * (2.0 * h),
-        b1: stack(&(&full[1] - 3.0 * &full[2] + 4.0 * &full[3])) * h,
-        b23: stack(&(2.0 * &full[2] - 4.0 * &full[3])) * h,
-        b4: stack(&(-&full[2] + 4.0 * &full[3])) * h,
+        b1: stack(&b[0]) * h,
+        b23: stack(&b[1]) * h,
+        b4: stack(&b[2]) * h,
         a: stack(&p.a),
     };
     let n = |t: f64, y: &SVector<f64, N_STATES>| {
@@ -282,14 +288,18 @@ fn run_methods(
     ] {
         for m in [4usize, 6, 8, 12, 16, 24, 32, 48] {
             let h = period / m as f64;
-            let half = phis(&(&probe.a * (h / 2.0)));
             let full = phis(&(&probe.a * h));
+            let matrices = Matrices {
+                half: phis(&(&probe.a * (h / 2.0))),
+                weights: weights(&full),
+                full,
+            };
             let mut u = DVector::from_column_slice(y0);
             let mut samples = Vec::with_capacity(periods);
             for k in 0..periods {
                 for j in 0..m {
                     let t = k as f64 * period + j as f64 * h;
-                    u = step(probe, method, &half, &full, h, t, &u);
+                    u = step(probe, method, &matrices, h, t, &u);
                 }
                 let y: State = std::array::from_fn(|i| u[i]);
                 if y.iter().any(|v| !v.is_finite()) {
