@@ -146,6 +146,17 @@ impl GearModel {
     /// Stiffness k_i, transmission error e_i and its rate, both helices.
     #[inline(always)]
     fn excitations(&self, t: f64, y: &[f64; N_STATES]) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        self.excitations_with(t, || self.phases(t, y))
+    }
+
+    /// `excitations` with the mesh phases and their rates from `phases` (called only
+    /// under the `angle` phase).
+    #[inline(always)]
+    pub(super) fn excitations_with(
+        &self,
+        t: f64,
+        phases: impl FnOnce() -> ([f64; 2], [f64; 2]),
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let c = &self.coeffs;
         let h = &c.helix;
         // `iso6336` (c.iso) implies a varying stiffness: tested only on the branches that
@@ -161,7 +172,7 @@ impl GearModel {
             let (k1, e1, de1) = self.excitation(1, sc, c.w_h);
             return ([k0, k1], [e0, e1], [de0, de1]);
         }
-        let (phase, dphase) = self.phases(t, y);
+        let (phase, dphase) = phases();
         if c.te {
             let (s, co) = trig::sin_cos2(phase);
             if c.iso {

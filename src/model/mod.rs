@@ -18,6 +18,7 @@ mod output_rates;
 mod outputs;
 mod params;
 mod rhs;
+pub mod split;
 mod system;
 pub mod trig;
 

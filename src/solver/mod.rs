@@ -18,6 +18,7 @@ mod control;
 mod dense;
 mod event_steps;
 mod events;
+pub mod exponential;
 mod inspect;
 mod integrator;
 mod rk_step;

@@ -3,5 +3,6 @@
 
 mod solver_accuracy;
 mod solver_events;
+mod solver_exponential;
 mod solver_serve;
 mod solver_state;

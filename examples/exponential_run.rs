@@ -1,0 +1,123 @@
+//! The exponential integrator (`solver::exponential`) against `dopri5` on the paper's
+//! case in permanent contact: the mesh forces' error at the mesh periods' ends against
+//! `dopri5` at rtol 1e-12, steps per period, CPU per simulated second; one JSON line per
+//! run.
+//!
+//!     cargo run --release --example exponential_run -- [speed_rpm] [periods]
+
+use double_helical_gear::model::{GearModel, Params, TorqueRamp, Torques, N_STATES};
+use double_helical_gear::simulation::{Simulation, SolverOptions};
+use double_helical_gear::solver::exponential::Exponential;
+use double_helical_gear::solver::Settings;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<f64> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("a number"))
+        .collect();
+    let speed_rpm = args.first().copied().unwrap_or(5000.0);
+    let periods = args.get(1).copied().unwrap_or(400.0) as usize;
+    let params = Params {
+        speed: speed_rpm * PI / 30.0,
+        ..Params::default()
+    };
+    let torques = Torques::default();
+    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
+    let period = 2.0 * PI / model.geometry().w_h;
+    let f_st = model.static_force(torques);
+    let options = |rtol| SolverOptions {
+        rtol,
+        ..SolverOptions::default()
+    };
+    let start = Simulation::new(params.clone(), options(1e-12), torques, 0.0).expect("builds");
+    let y0 = start.state();
+    let forces = |t: f64, y: [f64; N_STATES]| {
+        let sim = Simulation::from_state(params.clone(), SolverOptions::default(), torques, t, y)
+            .expect("state builds");
+        sim.outputs().mesh.map(|m| m.force)
+    };
+    let run_dopri = |rtol: f64| {
+        let mut sim =
+            Simulation::from_state(params.clone(), options(rtol), torques, 0.0, y0).unwrap();
+        let clock = Instant::now();
+        let mut states = Vec::with_capacity(periods);
+        for k in 1..=periods {
+            sim.advance_to(k as f64 * period).unwrap();
+            states.push(sim.state());
+        }
+        let cpu = clock.elapsed().as_secs_f64();
+        (states, sim.stats().steps, cpu)
+    };
+    let (reference, ..) = run_dopri(1e-12);
+    let reference: Vec<[f64; 2]> = reference
+        .iter()
+        .enumerate()
+        .map(|(k, y)| forces((k + 1) as f64 * period, *y))
+        .collect();
+    let error = |states: &[[f64; N_STATES]]| {
+        states
+            .iter()
+            .enumerate()
+            .zip(&reference)
+            .flat_map(|((k, y), b)| {
+                let a = forces((k + 1) as f64 * period, *y);
+                [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()]
+            })
+            .fold(0.0, f64::max)
+            / f_st
+    };
+    let simulated = periods as f64 * period;
+    for rtol in [1e-4, 1e-6, 1e-8] {
+        let (states, steps, cpu) = run_dopri(rtol);
+        println!(
+            "{{\"method\":\"dopri5\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"cpu_s_per_s\":{:.4}}}",
+            error(&states),
+            steps as f64 / periods as f64,
+            cpu / simulated
+        );
+    }
+    let modes = model.modes_of(0.0, &y0);
+    let (split, sys) = model.semilinear(modes, TorqueRamp::constant(torques));
+    let h_max = std::env::var("STEPS")
+        .map(|m| period / m.parse::<f64>().unwrap())
+        .unwrap_or(0.0);
+    for rtol in [1e-4, 1e-6, 1e-7, 5e-8, 1e-8] {
+        let rtol = if h_max > 0.0 { 0.1 } else { rtol };
+        let settings = Settings {
+            rtol,
+            h_max,
+            scale: model.error_scales(torques),
+            h_min: 0.0,
+            max_steps_per_call: 0,
+        };
+        let mut best = f64::INFINITY;
+        let mut result = None;
+        for _ in 0..3 {
+            let mut exp = Exponential::new(&split, settings, 0.0, &y0).expect("modal form");
+            let clock = Instant::now();
+            let mut states = Vec::with_capacity(periods);
+            if std::env::var("ONE_CALL").is_ok() {
+                exp.advance_to(&sys, periods as f64 * period).unwrap();
+                states = vec![exp.state(); periods];
+            } else {
+                for k in 1..=periods {
+                    exp.advance_to(&sys, k as f64 * period).unwrap();
+                    states.push(exp.state());
+                }
+            }
+            best = best.min(clock.elapsed().as_secs_f64());
+            result = Some((states, exp.stats()));
+        }
+        let (states, stats) = result.unwrap();
+        println!(
+            "{{\"method\":\"krogstad\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"cpu_s_per_s\":{:.4}}}",
+            error(&states),
+            stats.steps as f64 / periods as f64,
+            stats.rejected,
+            stats.coefficient_sets,
+            best / simulated
+        );
+    }
+}

@@ -1,0 +1,128 @@
+//! The model as a semilinear system for the exponential integrator (docs/model.md
+//! section 9, "The exponential method"): y' = L y + D n(t, R y) in held contact modes.
+//! L: the coordinates' rows, the supports, the couplings, their dampers, and each
+//! helix's mesh at its mean stiffness K_mean and damping c_0 where its mode has a
+//! spring. D: each helix's force rows (the mesh's rest), the torques' and gravity's.
+//! R: each helix's deflection without the transmission error, its rate, and the
+//! pinion half's angle and speed (the mesh phase under `meshPhase = angle`).
+
+use super::modes::Branches;
+use super::{ContactModes, GearModel, TorqueRamp, N_DOF, N_STATES, PINION, ROTATION};
+use crate::pair::Pair;
+use crate::solver::exponential::{Semilinear, Splitting};
+
+/// Readings: delta_0, delta_1 (without e), their rates, theta_p0, theta_p1, their rates.
+pub const N_READINGS: usize = 8;
+/// Inputs: the mesh forces' rest of each helix, the motor and load torques, gravity (1).
+pub const N_INPUTS: usize = 5;
+
+/// The model in held contact modes under a torque ramp, as a semilinear system.
+#[derive(Clone, Debug)]
+pub struct MeshInputs<'a> {
+    pub model: &'a GearModel,
+    pub inputs: TorqueRamp,
+    branches: Branches,
+    /// The mesh's part in L: active spring K_mean and active c_0 of each helix.
+    linear_stiffness: Pair,
+    linear_damping: Pair,
+}
+
+impl GearModel {
+    /// The semilinear form of the model in `modes` (`MeshInputs`).
+    pub fn semilinear(
+        &self,
+        modes: ContactModes,
+        inputs: TorqueRamp,
+    ) -> (Splitting<N_STATES, N_READINGS, N_INPUTS>, MeshInputs<'_>) {
+        let b = self.branches(modes);
+        let (active, spring) = (Pair::from_array(b.active), Pair::from_array(b.spring));
+        let linear_stiffness = active * spring * Pair::splat(self.coeffs.k_mn);
+        let linear_damping = active * Pair::splat(self.coeffs.c0);
+        let (ks, cs) = (linear_stiffness.to_array(), linear_damping.to_array());
+        let mut linear = self.support_jacobian();
+        let v = N_DOF;
+        let mut directions = [[0.0; N_STATES]; N_INPUTS];
+        let mut readings = [[0.0; N_STATES]; N_READINGS];
+        for i in 0..2 {
+            let grad = self.deflection_gradient(i);
+            for (row, a) in self.mesh_force_rows(i) {
+                directions[i][v + row] = a;
+                for (col, g) in grad.iter().enumerate() {
+                    linear[v + row][col] += a * ks[i] * g;
+                    linear[v + row][v + col] += a * cs[i] * g;
+                }
+            }
+            readings[i][..N_DOF].copy_from_slice(&grad);
+            readings[2 + i][N_DOF..].copy_from_slice(&grad);
+            readings[4 + i][PINION[i] + ROTATION] = 1.0;
+            readings[6 + i][N_DOF + PINION[i] + ROTATION] = 1.0;
+        }
+        // The torques' and gravity's directions: the right-hand side at rest with every
+        // helix separated (no mesh force), per unit torque.
+        let at_rest = |motor: f64, load: f64| {
+            let mut dy = [0.0; N_STATES];
+            let separated = [super::ContactMode::Separated; 2];
+            let b = Branches {
+                active: [0.0; 2],
+                ..self.branches(separated)
+            };
+            self.rhs_with::<false, false>(
+                &b,
+                0.0,
+                &[0.0; N_STATES],
+                Pair::new(motor, load),
+                &mut dy,
+            );
+            dy
+        };
+        let gravity = at_rest(0.0, 0.0);
+        let motor = at_rest(1.0, 0.0);
+        let load = at_rest(0.0, 1.0);
+        for r in 0..N_STATES {
+            directions[2][r] = motor[r] - gravity[r];
+            directions[3][r] = load[r] - gravity[r];
+            directions[4][r] = gravity[r];
+        }
+        let split = Splitting {
+            linear,
+            readings,
+            directions,
+        };
+        let sys = MeshInputs {
+            model: self,
+            inputs,
+            branches: b,
+            linear_stiffness,
+            linear_damping,
+        };
+        (split, sys)
+    }
+}
+
+impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
+    #[inline(always)]
+    fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
+        let m = self.model;
+        let (c, l, b) = (&m.coeffs, &m.lanes, &self.branches);
+        let (k, e, de) = m.excitations_with(t, || {
+            let th = Pair::new(r[4], r[5]);
+            let dth = Pair::new(r[6], r[7]);
+            ((l.z_p * th).to_array(), (l.z_p * dth).to_array())
+        });
+        let stiffness = Pair::from_array(k);
+        let damping = if c.varying_k {
+            (l.cm * stiffness).sqrt()
+        } else {
+            l.c0
+        };
+        let (delta_lin, rate_lin) = (Pair::new(r[0], r[1]), Pair::new(r[2], r[3]));
+        let delta = delta_lin - Pair::from_array(e);
+        let rate = rate_lin - Pair::from_array(de);
+        let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
+        let force = Pair::from_array(b.active) * (stiffness * f + damping * rate);
+        let rest = force - (self.linear_stiffness * delta_lin + self.linear_damping * rate_lin);
+        let [r0, r1] = rest.to_array();
+        let torques = self.inputs.at(t);
+        *n = [r0, r1, torques.motor, torques.load, 1.0];
+    }
+}

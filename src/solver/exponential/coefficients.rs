@@ -1,0 +1,178 @@
+//! The exponential method's coefficients for one step size h (docs/model.md section 9,
+//! "The exponential method"): Krogstad's fourth-order exponential Runge-Kutta method,
+//! stages at c = 0, 1/2, 1/2, 1, contracted onto the few readings the inputs depend on,
+//! so that a step needs the readings of the free flow at h/2 and h, a handful of
+//! products of size readings x inputs, and the update of the modal state.
+
+use super::modal::ModalForm;
+use super::phi::PhiCombination;
+
+const fn phi(c: f64, w: [f64; 4]) -> PhiCombination {
+    PhiCombination { c, w }
+}
+
+/// e^(hL/2), e^(hL).
+const FLOW_HALF: PhiCombination = phi(0.5, [1.0, 0.0, 0.0, 0.0]);
+const FLOW: PhiCombination = phi(1.0, [1.0, 0.0, 0.0, 0.0]);
+/// The stages' weights: a21 = phi_1(Z/2)/2; a31 = phi_1(Z/2)/2 - phi_2(Z/2), a32 =
+/// phi_2(Z/2); a41 = phi_1(Z) - 2 phi_2(Z), a43 = 2 phi_2(Z) (Z = hL; Krogstad 2005).
+const A21: PhiCombination = phi(0.5, [0.0, 0.5, 0.0, 0.0]);
+const A31: PhiCombination = phi(0.5, [0.0, 0.5, -1.0, 0.0]);
+const A32: PhiCombination = phi(0.5, [0.0, 0.0, 1.0, 0.0]);
+const A41: PhiCombination = phi(1.0, [0.0, 1.0, -2.0, 0.0]);
+const A43: PhiCombination = phi(1.0, [0.0, 0.0, 2.0, 0.0]);
+/// The solution's: b1 = phi_1 - 3 phi_2 + 4 phi_3, b2 = b3 = 2 phi_2 - 4 phi_3, b4 =
+/// -phi_2 + 4 phi_3.
+const B1: PhiCombination = phi(1.0, [0.0, 1.0, -3.0, 4.0]);
+const B23: PhiCombination = phi(1.0, [0.0, 0.0, 2.0, -4.0]);
+const B4: PhiCombination = phi(1.0, [0.0, 0.0, -1.0, 4.0]);
+/// The error estimate: b4 (n5 - n4), n5 the inputs at the new state (the next step's
+/// first stage): the solution with its last stage taken from the fourth stage's
+/// estimate of the end state, accurate to O(h^3), instead of the solution itself.
+const ERROR: PhiCombination = B4;
+
+/// Everything a step of size `h` needs, in modal coordinates q (`ModalForm`), readings
+/// r = R~ q and inputs n (`Semilinear`).
+#[derive(Clone, Debug)]
+pub struct Coefficients<const N: usize, const K: usize, const M: usize> {
+    pub h: f64,
+    /// The flow over h: q_i <- diag_i q_i + off_i q_(i^1) (2 x 2 blocks).
+    pub flow_diag: [f64; N],
+    pub flow_off: [f64; N],
+    /// The readings of the free flow at h/2 and h, R~ e^(cZ), transposed (a row per
+    /// modal coordinate): the products are sums of rows, whose lanes are independent.
+    pub read_half: [[f64; K]; N],
+    pub read_full: [[f64; K]; N],
+    /// The stages' readings from the inputs, R~ h a_ij(Z) D~, transposed (a row per
+    /// input).
+    pub q21: [[f64; K]; M],
+    pub q31: [[f64; K]; M],
+    pub q32: [[f64; K]; M],
+    pub q41: [[f64; K]; M],
+    pub q43: [[f64; K]; M],
+    /// The readings at the step's end, R~ h b_j(Z) D~, transposed.
+    pub q51: [[f64; K]; M],
+    pub q523: [[f64; K]; M],
+    pub q54: [[f64; K]; M],
+    /// The update of the state, column per input: h b_j(Z) D~.
+    pub w1: [[f64; N]; M],
+    pub w23: [[f64; N]; M],
+    pub w4: [[f64; N]; M],
+    /// The squared error norm of a difference of inputs d: d^T G d, G the Gram matrix
+    /// of the scaled error columns S^-1 V h b4(Z) D~ / sqrt(N).
+    pub gram: [[f64; M]; M],
+}
+
+impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
+    /// `reading`: R~ = R V (K x N); `direction`: the columns of D~ = V^-1 D; `inv_tol`:
+    /// 1 / (rtol scale_i) of the physical states.
+    pub fn new(
+        form: &ModalForm<N>,
+        reading: &[[f64; N]; K],
+        direction: &[[f64; N]; M],
+        inv_tol: &[f64; N],
+        h: f64,
+    ) -> Self {
+        // phi_0..phi_3 of each block at h/2 and h, computed once: every coefficient is a
+        // combination of them.
+        let half: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(0.5, h)).collect();
+        let full: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(1.0, h)).collect();
+        let blocks = |f: &PhiCombination| -> Vec<[f64; 4]> {
+            let table = if f.c == 0.5 { &half } else { &full };
+            debug_assert!(f.c == 0.5 || f.c == 1.0);
+            table
+                .iter()
+                .map(|p| std::array::from_fn(|e| (0..4).map(|k| f.w[k] * p[k][e]).sum()))
+                .collect()
+        };
+        // f(hB) times each direction, times h.
+        let weighted = |f: &PhiCombination| -> [[f64; N]; M] {
+            let m = blocks(f);
+            std::array::from_fn(|j| {
+                let d = &direction[j];
+                let mut out = [0.0; N];
+                for (k, b) in m.iter().enumerate() {
+                    let (x0, x1) = (d[2 * k], d[2 * k + 1]);
+                    out[2 * k] = h * (b[0] * x0 + b[1] * x1);
+                    out[2 * k + 1] = h * (b[2] * x0 + b[3] * x1);
+                }
+                out
+            })
+        };
+        let read = |w: &[[f64; N]; M]| -> [[f64; K]; M] {
+            std::array::from_fn(|j| std::array::from_fn(|r| dot(&reading[r], &w[j])))
+        };
+        let read_flow = |f: &PhiCombination| -> [[f64; K]; N] {
+            let m = blocks(f);
+            let mut out = [[0.0; K]; N];
+            for r in 0..K {
+                let row = &reading[r];
+                for (k, b) in m.iter().enumerate() {
+                    let (x0, x1) = (row[2 * k], row[2 * k + 1]);
+                    out[2 * k][r] = x0 * b[0] + x1 * b[2];
+                    out[2 * k + 1][r] = x0 * b[1] + x1 * b[3];
+                }
+            }
+            out
+        };
+        let flow = blocks(&FLOW);
+        let mut flow_diag = [0.0; N];
+        let mut flow_off = [0.0; N];
+        for (k, b) in flow.iter().enumerate() {
+            flow_diag[2 * k] = b[0];
+            flow_off[2 * k] = b[1];
+            flow_off[2 * k + 1] = b[2];
+            flow_diag[2 * k + 1] = b[3];
+        }
+        let (w1, w23, w4) = (weighted(&B1), weighted(&B23), weighted(&B4));
+        // The error's columns in the physical states, scaled.
+        let error = weighted(&ERROR);
+        let scaled: Vec<[f64; N]> = error
+            .iter()
+            .map(|e| {
+                std::array::from_fn(|i| {
+                    inv_tol[i] * form.basis[i].iter().zip(e).map(|(v, x)| v * x).sum::<f64>()
+                })
+            })
+            .collect();
+        let gram = std::array::from_fn(|a| {
+            std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64)
+        });
+        Coefficients {
+            h,
+            flow_diag,
+            flow_off,
+            read_half: read_flow(&FLOW_HALF),
+            read_full: read_flow(&FLOW),
+            q21: read(&weighted(&A21)),
+            q31: read(&weighted(&A31)),
+            q32: read(&weighted(&A32)),
+            q41: read(&weighted(&A41)),
+            q43: read(&weighted(&A43)),
+            q51: read(&w1),
+            q523: read(&w23),
+            q54: read(&w4),
+            w1,
+            w23,
+            w4,
+            gram,
+        }
+    }
+}
+
+#[inline(always)]
+pub fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// sum_i x_i rows_i: a product whose lanes (the readings) are independent chains.
+#[inline(always)]
+pub fn combine<const L: usize, const K: usize>(rows: &[[f64; K]; L], x: &[f64; L]) -> [f64; K] {
+    let mut out = [0.0; K];
+    for (row, &xi) in rows.iter().zip(x) {
+        for (o, r) in out.iter_mut().zip(row) {
+            *o += r * xi;
+        }
+    }
+    out
+}

@@ -1,0 +1,32 @@
+//! The exponential integrator (docs/model.md section 9, "The exponential method"), for a
+//! semilinear system y' = L y + D n(t, R y): L constant (the supports, the couplings,
+//! their dampers and the mean mesh), n a few inputs (the mesh forces' nonlinear and
+//! time-varying rest, the torques, gravity) along the fixed directions D, depending on
+//! the state only through a few readings R y (the deflections, their rates, the phases).
+//! L's flow is exact in its modal form (`modal.rs`), so the step follows the accuracy
+//! the inputs ask for, not the stability of L's fastest modes.
+
+mod coefficients;
+mod modal;
+mod phi;
+mod stepper;
+
+pub use coefficients::Coefficients;
+pub use modal::{Block, ModalError, ModalForm};
+pub use phi::{phis, PhiCombination, C64};
+pub use stepper::{Exponential, ExponentialStats};
+
+/// The inputs n(t, r) of a semilinear system.
+pub trait Semilinear<const N: usize, const K: usize, const M: usize> {
+    /// The inputs at time `t` from the readings `r` = R y.
+    fn inputs(&self, t: f64, r: &[f64; K], n: &mut [f64; M]);
+}
+
+/// The constant parts of a semilinear system: L (row-major), R (one row per reading) and
+/// D (one column per input, stored as a row).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Splitting<const N: usize, const K: usize, const M: usize> {
+    pub linear: [[f64; N]; N],
+    pub readings: [[f64; N]; K],
+    pub directions: [[f64; N]; M],
+}
