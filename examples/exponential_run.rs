@@ -84,7 +84,7 @@ fn main() {
         .map(|m| period / m.parse::<f64>().unwrap())
         .unwrap_or(0.0);
     for rtol in [1e-4, 1e-6, 1e-7, 5e-8, 1e-8] {
-        let rtol = if h_max > 0.0 { 0.1 } else { rtol };
+        let rtol = if h_max > 0.0 && std::env::var("KEEP").is_err() { 0.1 } else { rtol };
         let settings = Settings {
             rtol,
             h_max,
@@ -111,6 +111,13 @@ fn main() {
             result = Some((states, exp.stats()));
         }
         let (states, stats) = result.unwrap();
+        if std::env::var("PER_PERIOD").is_ok() {
+            for (k, y) in states.iter().enumerate().step_by(periods / 20) {
+                let a = forces((k + 1) as f64 * period, *y);
+                let b = reference[k];
+                println!("  period {k}: {:.2e}", (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st);
+            }
+        }
         println!(
             "{{\"method\":\"krogstad\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"cpu_s_per_s\":{:.4}}}",
             error(&states),

@@ -87,7 +87,6 @@ fn the_modal_form_reproduces_the_linear_flow() {
             let x: Vec<String> = (0..12)
                 .map(|i| format!("{:.3}", form.basis[i][2 * k]))
                 .collect();
-            println!("{modes:?} rigid: {}", x.join(" "));
         }
         assert_eq!(found, rigid, "{modes:?}: rigid motions");
         let h = 2e-6;
