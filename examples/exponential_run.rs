@@ -13,6 +13,14 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 fn main() {
+    if std::env::var("STEP_ONLY").is_ok() {
+        step_only();
+        return;
+    }
+    if std::env::var("INPUTS").is_ok() {
+        time_inputs();
+        return;
+    }
     let args: Vec<f64> = std::env::args()
         .skip(1)
         .map(|a| a.parse().expect("a number"))
@@ -84,7 +92,11 @@ fn main() {
         .map(|m| period / m.parse::<f64>().unwrap())
         .unwrap_or(0.0);
     for rtol in [1e-4, 1e-6, 1e-7, 5e-8, 1e-8] {
-        let rtol = if h_max > 0.0 && std::env::var("KEEP").is_err() { 0.1 } else { rtol };
+        let rtol = if h_max > 0.0 && std::env::var("KEEP").is_err() {
+            0.1
+        } else {
+            rtol
+        };
         let settings = Settings {
             rtol,
             h_max,
@@ -115,7 +127,10 @@ fn main() {
             for (k, y) in states.iter().enumerate().step_by(periods / 20) {
                 let a = forces((k + 1) as f64 * period, *y);
                 let b = reference[k];
-                println!("  period {k}: {:.2e}", (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st);
+                println!(
+                    "  period {k}: {:.2e}",
+                    (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / f_st
+                );
             }
         }
         println!(
@@ -127,4 +142,62 @@ fn main() {
             best / simulated
         );
     }
+}
+
+/// Nanoseconds per evaluation of the inputs (printed with `INPUTS=1`).
+#[allow(dead_code)]
+pub fn time_inputs() {
+    use double_helical_gear::solver::exponential::Semilinear;
+    let params = Params::default();
+    let torques = Torques::default();
+    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
+    let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
+    let y0 = sim.state();
+    let (split, sys) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let mut r: [f64; 8] =
+        std::array::from_fn(|j| split.readings[j].iter().zip(&y0).map(|(a, b)| a * b).sum());
+    let mut n = [0.0; 5];
+    let count = 2_000_000;
+    let clock = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..count {
+        sys.inputs(k as f64 * 1e-7, &r, &mut n);
+        acc += n[0];
+        r[4] += 1e-9;
+    }
+    println!(
+        "{{\"inputs_ns\":{:.1},\"check\":{acc:e}}}",
+        clock.elapsed().as_secs_f64() / count as f64 * 1e9
+    );
+}
+
+/// Nanoseconds per step at 24 steps per mesh period over 0.5 s in one call
+/// (`STEP_ONLY=1`).
+#[allow(dead_code)]
+pub fn step_only() {
+    let params = Params::default();
+    let torques = Torques::default();
+    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
+    let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
+    let y0 = sim.state();
+    let period = 2.0 * PI / model.geometry().w_h;
+    let (split, sys) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let settings = Settings {
+        rtol: 0.1,
+        scale: model.error_scales(torques),
+        h_max: period / 24.0,
+        h_min: 0.0,
+        max_steps_per_call: 0,
+    };
+    let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
+    let clock = Instant::now();
+    exp.advance_to(&sys, 10.0).unwrap();
+    let s = exp.stats();
+    println!(
+        "{{\"ns_per_step\":{:.1},\"steps\":{},\"sets\":{},\"y0\":{:e}}}",
+        clock.elapsed().as_secs_f64() / s.steps as f64 * 1e9,
+        s.steps,
+        s.coefficient_sets,
+        exp.state()[0]
+    );
 }

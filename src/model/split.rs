@@ -100,6 +100,16 @@ impl GearModel {
 }
 
 impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
+    /// The mesh forces' rests; the torques too under a ramp.
+    fn varying_inputs(&self) -> usize {
+        let rate = self.inputs.rate;
+        if rate.motor == 0.0 && rate.load == 0.0 {
+            2
+        } else {
+            N_INPUTS
+        }
+    }
+
     #[inline(always)]
     fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
         let m = self.model;

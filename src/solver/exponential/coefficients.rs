@@ -1,35 +1,43 @@
 //! The exponential method's coefficients for one step size h (docs/model.md section 9,
-//! "The exponential method"): Krogstad's fourth-order exponential Runge-Kutta method,
-//! stages at c = 0, 1/2, 1/2, 1, contracted onto the few readings the inputs depend on,
+//! "The exponential method"): Hochbruck and Ostermann's five-stage exponential
+//! Runge-Kutta method of stiff order 4, stages at c = 0, 1/2, 1/2, 1, 1/2, contracted
+//! onto the few readings the inputs depend on,
 //! so that a step needs the readings of the free flow at h/2 and h, a handful of
 //! products of size readings x inputs, and the update of the modal state.
 
 use super::modal::ModalForm;
 use super::phi::PhiCombination;
 
-const fn phi(c: f64, w: [f64; 4]) -> PhiCombination {
-    PhiCombination { c, w }
+const fn phi(half: [f64; 4], full: [f64; 4]) -> PhiCombination {
+    PhiCombination { half, full }
 }
 
+const NONE: [f64; 4] = [0.0; 4];
 /// e^(hL/2), e^(hL).
-const FLOW_HALF: PhiCombination = phi(0.5, [1.0, 0.0, 0.0, 0.0]);
-const FLOW: PhiCombination = phi(1.0, [1.0, 0.0, 0.0, 0.0]);
-/// The stages' weights: a21 = phi_1(Z/2)/2; a31 = phi_1(Z/2)/2 - phi_2(Z/2), a32 =
-/// phi_2(Z/2); a41 = phi_1(Z) - 2 phi_2(Z), a43 = 2 phi_2(Z) (Z = hL; Krogstad 2005).
-const A21: PhiCombination = phi(0.5, [0.0, 0.5, 0.0, 0.0]);
-const A31: PhiCombination = phi(0.5, [0.0, 0.5, -1.0, 0.0]);
-const A32: PhiCombination = phi(0.5, [0.0, 0.0, 1.0, 0.0]);
-const A41: PhiCombination = phi(1.0, [0.0, 1.0, -2.0, 0.0]);
-const A43: PhiCombination = phi(1.0, [0.0, 0.0, 2.0, 0.0]);
-/// The solution's: b1 = phi_1 - 3 phi_2 + 4 phi_3, b2 = b3 = 2 phi_2 - 4 phi_3, b4 =
-/// -phi_2 + 4 phi_3.
-const B1: PhiCombination = phi(1.0, [0.0, 1.0, -3.0, 4.0]);
-const B23: PhiCombination = phi(1.0, [0.0, 0.0, 2.0, -4.0]);
-const B4: PhiCombination = phi(1.0, [0.0, 0.0, -1.0, 4.0]);
-/// The error estimate: b4 (n5 - n4), n5 the inputs at the new state (the next step's
-/// first stage): the solution with its last stage taken from the fourth stage's
-/// estimate of the end state, accurate to O(h^3), instead of the solution itself.
-const ERROR: PhiCombination = B4;
+const FLOW_HALF: PhiCombination = phi([1.0, 0.0, 0.0, 0.0], NONE);
+const FLOW: PhiCombination = phi(NONE, [1.0, 0.0, 0.0, 0.0]);
+/// The stages' weights (Hochbruck and Ostermann 2005, the five-stage method of stiff
+/// order 4; phi_k,2 = phi_k(Z/2), phi_k = phi_k(Z), Z = hL): a21 = phi_1,2 / 2;
+/// a31 = phi_1,2 / 2 - phi_2,2, a32 = phi_2,2; a41 = phi_1 - 2 phi_2, a42 = a43 =
+/// phi_2; a52 = a53 = phi_2,2 / 2 - phi_3 + phi_2 / 4 - phi_3,2 / 2, a54 = phi_2,2 / 4
+/// - a52, a51 = phi_1,2 / 2 - 2 a52 - a54.
+const A21: PhiCombination = phi([0.0, 0.5, 0.0, 0.0], NONE);
+const A31: PhiCombination = phi([0.0, 0.5, -1.0, 0.0], NONE);
+const A32: PhiCombination = phi([0.0, 0.0, 1.0, 0.0], NONE);
+const A41: PhiCombination = phi(NONE, [0.0, 1.0, -2.0, 0.0]);
+const A423: PhiCombination = phi(NONE, [0.0, 0.0, 1.0, 0.0]);
+const A51: PhiCombination = phi([0.0, 0.5, -0.75, 0.5], [0.0, 0.0, -0.25, 1.0]);
+const A523: PhiCombination = phi([0.0, 0.0, 0.5, -0.5], [0.0, 0.0, 0.25, -1.0]);
+const A54: PhiCombination = phi([0.0, 0.0, -0.25, 0.5], [0.0, 0.0, -0.25, 1.0]);
+/// The solution's: b1 = phi_1 - 3 phi_2 + 4 phi_3, b2 = b3 = 0, b4 = -phi_2 + 4 phi_3,
+/// b5 = 4 phi_2 - 8 phi_3.
+const B1: PhiCombination = phi(NONE, [0.0, 1.0, -3.0, 4.0]);
+const B4: PhiCombination = phi(NONE, [0.0, 0.0, -1.0, 4.0]);
+const B5: PhiCombination = phi(NONE, [0.0, 0.0, 4.0, -8.0]);
+/// The error estimate against the embedded solution of stiff order 3 with Krogstad's
+/// weights on the same stages (b2 = b3 = 2 phi_2 - 4 phi_3, b5 = 0): the difference is
+/// h (2 phi_2 - 4 phi_3) (2 n5 - n2 - n3), three inputs at the same mid-step time.
+const ERROR: PhiCombination = phi(NONE, [0.0, 0.0, 2.0, -4.0]);
 
 /// Everything a step of size `h` needs, in modal coordinates q (`ModalForm`), readings
 /// r = R~ q and inputs n (`Semilinear`).
@@ -44,22 +52,27 @@ pub struct Coefficients<const N: usize, const K: usize, const M: usize> {
     pub read_half: [[f64; K]; N],
     pub read_full: [[f64; K]; N],
     /// The stages' readings from the inputs, R~ h a_ij(Z) D~, transposed (a row per
-    /// input).
+    /// input); `_23` applies to n2 + n3.
     pub q21: [[f64; K]; M],
     pub q31: [[f64; K]; M],
     pub q32: [[f64; K]; M],
     pub q41: [[f64; K]; M],
-    pub q43: [[f64; K]; M],
-    /// The readings at the step's end, R~ h b_j(Z) D~, transposed.
+    pub q4_23: [[f64; K]; M],
     pub q51: [[f64; K]; M],
-    pub q523: [[f64; K]; M],
+    pub q5_23: [[f64; K]; M],
     pub q54: [[f64; K]; M],
+    /// The readings at the step's end, R~ h b_j(Z) D~, transposed.
+    pub end1: [[f64; K]; M],
+    pub end4: [[f64; K]; M],
+    pub end5: [[f64; K]; M],
     /// The update of the state, column per input: h b_j(Z) D~.
     pub w1: [[f64; N]; M],
-    pub w23: [[f64; N]; M],
     pub w4: [[f64; N]; M],
-    /// The squared error norm of a difference of inputs d: d^T G d, G the Gram matrix
-    /// of the scaled error columns S^-1 V h b4(Z) D~ / sqrt(N).
+    pub w5: [[f64; N]; M],
+    /// w1 + w4 + w5: the update by an input constant over the step.
+    pub w_sum: [[f64; N]; M],
+    /// The squared error norm of d = 2 n5 - n2 - n3: d^T G d, G the Gram matrix of the
+    /// scaled error columns S^-1 V h (2 phi_2 - 4 phi_3)(Z) D~ / sqrt(N).
     pub gram: [[f64; M]; M],
 }
 
@@ -78,11 +91,15 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
         let half: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(0.5, h)).collect();
         let full: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(1.0, h)).collect();
         let blocks = |f: &PhiCombination| -> Vec<[f64; 4]> {
-            let table = if f.c == 0.5 { &half } else { &full };
-            debug_assert!(f.c == 0.5 || f.c == 1.0);
-            table
-                .iter()
-                .map(|p| std::array::from_fn(|e| (0..4).map(|k| f.w[k] * p[k][e]).sum()))
+            half.iter()
+                .zip(&full)
+                .map(|(ph, pf)| {
+                    std::array::from_fn(|e| {
+                        (0..4)
+                            .map(|k| f.half[k] * ph[k][e] + f.full[k] * pf[k][e])
+                            .sum()
+                    })
+                })
                 .collect()
         };
         // f(hB) times each direction, times h.
@@ -124,7 +141,7 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
             flow_off[2 * k + 1] = b[2];
             flow_diag[2 * k + 1] = b[3];
         }
-        let (w1, w23, w4) = (weighted(&B1), weighted(&B23), weighted(&B4));
+        let (w1, w4, w5) = (weighted(&B1), weighted(&B4), weighted(&B5));
         // The error's columns in the physical states, scaled.
         let error = weighted(&ERROR);
         let scaled: Vec<[f64; N]> = error
@@ -148,13 +165,17 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
             q31: read(&weighted(&A31)),
             q32: read(&weighted(&A32)),
             q41: read(&weighted(&A41)),
-            q43: read(&weighted(&A43)),
-            q51: read(&w1),
-            q523: read(&w23),
-            q54: read(&w4),
+            q4_23: read(&weighted(&A423)),
+            q51: read(&weighted(&A51)),
+            q5_23: read(&weighted(&A523)),
+            q54: read(&weighted(&A54)),
+            end1: read(&w1),
+            end4: read(&w4),
+            end5: read(&w5),
+            w_sum: std::array::from_fn(|j| std::array::from_fn(|i| w1[j][i] + w4[j][i] + w5[j][i])),
             w1,
-            w23,
             w4,
+            w5,
             gram,
         }
     }

@@ -20,6 +20,12 @@ pub use stepper::{Exponential, ExponentialStats};
 pub trait Semilinear<const N: usize, const K: usize, const M: usize> {
     /// The inputs at time `t` from the readings `r` = R y.
     fn inputs(&self, t: f64, r: &[f64; K], n: &mut [f64; M]);
+    /// How many of the inputs, the first ones, may vary within a step: the others are
+    /// constant in time and state (constant torques, gravity), and the update applies
+    /// their three weights at once.
+    fn varying_inputs(&self) -> usize {
+        M
+    }
 }
 
 /// The constant parts of a semilinear system: L (row-major), R (one row per reading) and

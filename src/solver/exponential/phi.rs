@@ -68,21 +68,22 @@ pub fn phis(z: C64) -> [C64; 4] {
     out
 }
 
-/// A function of the step's linear flow: sum_k w_k phi_k(c hL), c the fraction of the
-/// step it spans (the stages' c_i), w the weights of phi_0 ... phi_3.
+/// A function of the step's linear flow: sum_k half_k phi_k(hL/2) + full_k phi_k(hL),
+/// the weights of phi_0 ... phi_3 at half the step and at the whole step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhiCombination {
-    pub c: f64,
-    pub w: [f64; 4],
+    pub half: [f64; 4],
+    pub full: [f64; 4],
 }
 
 impl PhiCombination {
-    /// Its value at a complex eigenvalue's c h lambda.
+    /// Its value at a complex eigenvalue's h lambda.
     pub fn at(&self, z: C64) -> C64 {
-        let p = phis(C64::new(self.c * z.re, self.c * z.im));
+        let (ph, pf) = (phis(C64::new(0.5 * z.re, 0.5 * z.im)), phis(z));
         let mut sum = C64::new(0.0, 0.0);
-        for (pk, wk) in p.iter().zip(self.w) {
-            sum = C64::new(sum.re + wk * pk.re, sum.im + wk * pk.im);
+        for k in 0..4 {
+            sum.re += self.half[k] * ph[k].re + self.full[k] * pf[k].re;
+            sum.im += self.half[k] * ph[k].im + self.full[k] * pf[k].im;
         }
         sum
     }
@@ -90,12 +91,11 @@ impl PhiCombination {
     /// Its value on a rigid motion's block h [[0, 1], [0, 0]] (nilpotent: phi_k(cN) =
     /// I/k! + cN/(k+1)!): (diagonal, upper entry).
     pub fn at_rigid(&self, h: f64) -> (f64, f64) {
-        let diagonal = (0..4).map(|k| self.w[k] * INV_FACTORIAL[k]).sum();
-        let upper = self.c
-            * h
-            * (0..4)
-                .map(|k| self.w[k] * INV_FACTORIAL[k + 1])
-                .sum::<f64>();
+        let (mut diagonal, mut upper) = (0.0, 0.0);
+        for k in 0..4 {
+            diagonal += (self.half[k] + self.full[k]) * INV_FACTORIAL[k];
+            upper += (0.5 * self.half[k] + self.full[k]) * h * INV_FACTORIAL[k + 1];
+        }
         (diagonal, upper)
     }
 }

@@ -5,7 +5,6 @@
 use super::coefficients::{combine, dot, Coefficients};
 use super::modal::ModalForm;
 use super::{Semilinear, Splitting};
-use crate::math;
 use crate::solver::{Settings, SolverError};
 
 /// Step sizes are 2^(k / 8) s: the controller's choice is rounded down onto this ladder
@@ -20,6 +19,32 @@ const RUNGS: [f64; 8] = [
     1.6817928305074290,
     1.8340080864093424,
 ];
+
+/// log2(x) for x > 0 normal, to about 1e-4: the controller's factor needs no more, and
+/// this costs a few operations instead of libm's log and exp per step (docs/decisions.md).
+fn rough_log2(x: f64) -> f64 {
+    let bits = x.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
+    let m = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
+    // log2(m) on [1, 2) through t = (m - 1)/(m + 1): 2/ln2 (t + t^3/3 + t^5/5 + t^7/7).
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    exponent + 2.0 / std::f64::consts::LN_2 * t * (1.0 + t2 * (1.0 / 3.0 + t2 * (0.2 + t2 / 7.0)))
+}
+
+/// 2^x for |x| < 1000, to about 1e-7 (`rough_log2`).
+fn rough_exp2(x: f64) -> f64 {
+    let k = x.floor();
+    let f = (x - k) * std::f64::consts::LN_2;
+    // e^f on [0, ln 2) by its Taylor series to f^7.
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for j in 1..8 {
+        term *= f / j as f64;
+        sum += term;
+    }
+    sum * f64::from_bits(((k as i64 + 1023) as u64) << 52)
+}
 
 /// The largest 2^(k/8) <= h (h > 0, normal): from h's exponent and mantissa.
 fn rung_below(h: f64) -> f64 {
@@ -66,8 +91,8 @@ pub struct Exponential<const N: usize, const K: usize, const M: usize> {
     n: [f64; M],
     n_valid: bool,
     h: f64,
-    /// ln of the previous accepted step's error (floored at 1e-4).
-    ln_err_prev: f64,
+    /// log2 of the previous accepted step's error (floored at 1e-4; `rough_log2`).
+    log_err_prev: f64,
     /// The equal steps the rest of the call is split into: (size, steps left).
     approach: Option<(f64, u32)>,
     kept: Vec<Coefficients<N, K, M>>,
@@ -119,7 +144,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             n: [0.0; M],
             n_valid: false,
             h: 0.0,
-            ln_err_prev: -9.210340371976182,
+            log_err_prev: rough_log2(1e-4),
             approach: None,
             kept: Vec::with_capacity(KEPT),
             stats: ExponentialStats::default(),
@@ -223,8 +248,8 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             };
             let index = self.coefficients_for(h);
             let c = &self.kept[index];
-            let (err, stages, r5, n5) = attempt(c, sys, self.t, &self.q, &self.n);
-            self.stats.input_evals += 4;
+            let (err, stages, r_end, n_end) = attempt(c, sys, self.t, &self.q, &self.n);
+            self.stats.input_evals += 5;
             self.stats.steps += 1;
             if !(err.is_finite()) {
                 self.stats.rejected += 1;
@@ -235,7 +260,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             if err > 1.0 {
                 self.stats.rejected += 1;
                 self.approach = None;
-                let factor = (SAFETY * math::exp(-0.25 * math::ln(err))).max(0.2);
+                let factor = (SAFETY * rough_exp2(-0.25 * rough_log2(err))).max(0.2);
                 self.h = h * factor;
                 if self.h < self.settings.h_min {
                     return Err(SolverError::StepTooSmall {
@@ -246,23 +271,31 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 }
                 continue;
             }
-            let [n2, n3, n4] = stages;
+            let [n4, n5] = stages;
             let mut q = [0.0; N];
             for i in 0..N {
                 q[i] = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
             }
+            let varying = sys.varying_inputs();
             for j in 0..M {
-                let (a, b, d) = (self.n[j], n2[j] + n3[j], n4[j]);
-                for i in 0..N {
-                    q[i] += c.w1[j][i] * a + c.w23[j][i] * b + c.w4[j][i] * d;
+                if j < varying {
+                    let (a, b, d) = (self.n[j], n4[j], n5[j]);
+                    for i in 0..N {
+                        q[i] += c.w1[j][i] * a + c.w4[j][i] * b + c.w5[j][i] * d;
+                    }
+                } else {
+                    let a = self.n[j];
+                    for i in 0..N {
+                        q[i] += c.w_sum[j][i] * a;
+                    }
                 }
             }
             if !q.iter().all(|v| v.is_finite()) {
                 return Err(SolverError::NonFinite { t: self.t });
             }
             self.q = q;
-            self.r = r5;
-            self.n = n5;
+            self.r = r_end;
+            self.n = n_end;
             self.t = if last { t_end } else { self.t + h };
             if let Some((_, left)) = self.approach.as_mut() {
                 *left -= 1;
@@ -270,9 +303,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                     self.approach = None;
                 }
             }
-            let ln_err = math::ln(err.max(1e-4));
-            let factor = SAFETY * math::exp(BETA * self.ln_err_prev - ALPHA * ln_err);
-            self.ln_err_prev = ln_err;
+            let log_err = rough_log2(err.max(1e-4));
+            let factor = SAFETY * rough_exp2(BETA * self.log_err_prev - ALPHA * log_err);
+            self.log_err_prev = log_err;
             self.h = h * factor.clamp(0.2, 5.0);
         }
         Ok(())
@@ -308,7 +341,7 @@ fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usiz
     t: f64,
     q: &[f64; N],
     n1: &[f64; M],
-) -> (f64, [[f64; M]; 3], [f64; K], [f64; M]) {
+) -> (f64, [[f64; M]; 2], [f64; K], [f64; M]) {
     let h = c.h;
     let add = |a: [f64; K], b: [f64; K]| -> [f64; K] { std::array::from_fn(|k| a[k] + b[k]) };
     let free_half = combine(&c.read_half, q);
@@ -319,17 +352,50 @@ fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usiz
     let mut n3 = [0.0; M];
     let r3 = add(add(free_half, combine(&c.q31, n1)), combine(&c.q32, &n2));
     sys.inputs(t + 0.5 * h, &r3, &mut n3);
-    let mut n4 = [0.0; M];
-    let r4 = add(add(free_full, combine(&c.q41, n1)), combine(&c.q43, &n3));
-    sys.inputs(t + h, &r4, &mut n4);
     let n23: [f64; M] = std::array::from_fn(|j| n2[j] + n3[j]);
-    let r5 = add(
-        add(free_full, combine(&c.q51, n1)),
-        add(combine(&c.q523, &n23), combine(&c.q54, &n4)),
-    );
+    let mut n4 = [0.0; M];
+    let r4 = add(add(free_full, combine(&c.q41, n1)), combine(&c.q4_23, &n23));
+    sys.inputs(t + h, &r4, &mut n4);
     let mut n5 = [0.0; M];
-    sys.inputs(t + h, &r5, &mut n5);
-    let d: [f64; M] = std::array::from_fn(|j| n5[j] - n4[j]);
+    let r5 = add(
+        add(free_half, combine(&c.q51, n1)),
+        add(combine(&c.q5_23, &n23), combine(&c.q54, &n4)),
+    );
+    sys.inputs(t + 0.5 * h, &r5, &mut n5);
+    let r_end = add(
+        add(free_full, combine(&c.end1, n1)),
+        add(combine(&c.end4, &n4), combine(&c.end5, &n5)),
+    );
+    let mut n_end = [0.0; M];
+    sys.inputs(t + h, &r_end, &mut n_end);
+    let d: [f64; M] = std::array::from_fn(|j| 2.0 * n5[j] - n23[j]);
     let err2: f64 = (0..M).map(|a| d[a] * dot(&c.gram[a], &d)).sum();
-    (err2.max(0.0).sqrt(), [n2, n3, n4], r5, n5)
+    (err2.max(0.0).sqrt(), [n4, n5], r_end, n_end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The controller's logarithm and power against libm's, and the ladder's rungs.
+    #[test]
+    fn rough_log2_and_exp2_are_close_enough_for_the_controller() {
+        for x in [1e-4, 3.7e-3, 0.5, 0.99, 1.0, 1.7, 12.0, 3e5] {
+            let e = (rough_log2(x) - x.log2()).abs();
+            assert!(e < 1e-4, "log2({x}): {e:e}");
+        }
+        for x in [-13.2, -1.0, -0.3, 0.0, 0.7, 2.5] {
+            let e = (rough_exp2(x) / x.exp2() - 1.0).abs();
+            assert!(e < 1e-6, "exp2({x}): {e:e}");
+        }
+        for h in [1e-6, 1.6e-5, 3.14159e-5] {
+            let r = rung_below(h);
+            assert!(r <= h && r > h / 1.0906, "rung below {h}: {r}");
+            let k = (8.0 * r.log2()).round();
+            assert!(
+                (r / (k / 8.0).exp2() - 1.0).abs() < 1e-15,
+                "{r} is not 2^(k/8)"
+            );
+        }
+    }
 }
