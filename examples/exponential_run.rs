@@ -17,6 +17,10 @@ fn main() {
         step_only();
         return;
     }
+    if std::env::var("SETS").is_ok() {
+        time_sets();
+        return;
+    }
     if std::env::var("INPUTS").is_ok() {
         time_inputs();
         return;
@@ -199,5 +203,51 @@ pub fn step_only() {
         s.steps,
         s.coefficient_sets,
         exp.state()[0]
+    );
+}
+
+/// Microseconds per coefficient set (`SETS=1`).
+#[allow(dead_code)]
+pub fn time_sets() {
+    use double_helical_gear::solver::exponential::{Coefficients, ModalForm};
+    let params = Params::default();
+    let torques = Torques::default();
+    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
+    let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
+    let y0 = sim.state();
+    let (split, _) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let scale = model.error_scales(torques);
+    let form = ModalForm::new(&split.linear, &scale).unwrap();
+    let reading = std::array::from_fn(|r| {
+        std::array::from_fn(|c| {
+            (0..N_STATES)
+                .map(|i| split.readings[r][i] * form.basis[i][c])
+                .sum()
+        })
+    });
+    let direction = std::array::from_fn(|j| {
+        std::array::from_fn(|r| {
+            (0..N_STATES)
+                .map(|i| form.inverse[r][i] * split.directions[j][i])
+                .sum()
+        })
+    });
+    let inv_tol = scale.map(|s| 1e6 / s);
+    let count = 2000;
+    let clock = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..count {
+        let c = Coefficients::<N_STATES, 8, 5>::new(
+            &form,
+            &reading,
+            &direction,
+            &inv_tol,
+            1e-5 * (1.0 + k as f64 * 1e-4),
+        );
+        acc += c.gram[0][0];
+    }
+    println!(
+        "{{\"set_us\":{:.2},\"check\":{acc:e}}}",
+        clock.elapsed().as_secs_f64() / count as f64 * 1e6
     );
 }

@@ -7,6 +7,7 @@
 //! pinion half's angle and speed (the mesh phase under `meshPhase = angle`).
 
 use super::modes::Branches;
+use super::trig;
 use super::{ContactModes, GearModel, TorqueRamp, N_DOF, N_STATES, PINION, ROTATION};
 use crate::pair::Pair;
 use crate::solver::exponential::{Semilinear, Splitting};
@@ -114,20 +115,36 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
     fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
         let m = self.model;
         let (c, l, b) = (&m.coeffs, &m.lanes, &self.branches);
-        let (k, e, de) = m.excitations_with(t, || {
-            let th = Pair::new(r[4], r[5]);
-            let dth = Pair::new(r[6], r[7]);
-            ((l.z_p * th).to_array(), (l.z_p * dth).to_array())
-        });
-        let stiffness = Pair::from_array(k);
+        let (th, dth) = (Pair::new(r[4], r[5]), Pair::new(r[6], r[7]));
+        let (stiffness, e, de) = if c.te && !c.iso && !c.time_phase {
+            // The default excitation on the helices' lanes throughout (`excitation` of
+            // each helix, the same terms): the stages' chain of dependences is short.
+            let (s, co) = trig::sin_cos_pair(l.z_p * th);
+            let sk = s * l.cos_k + co * l.sin_k;
+            let se = s * l.cos_e + co * l.sin_e;
+            let ce = co * l.cos_e - s * l.sin_e;
+            (
+                l.k_mn + l.k_ma * sk,
+                l.e_m + l.e_a * se,
+                l.e_a * ce * (l.z_p * dth),
+            )
+        } else {
+            let (k, e, de) =
+                m.excitations_with(t, || ((l.z_p * th).to_array(), (l.z_p * dth).to_array()));
+            (
+                Pair::from_array(k),
+                Pair::from_array(e),
+                Pair::from_array(de),
+            )
+        };
         let damping = if c.varying_k {
             (l.cm * stiffness).sqrt()
         } else {
             l.c0
         };
         let (delta_lin, rate_lin) = (Pair::new(r[0], r[1]), Pair::new(r[2], r[3]));
-        let delta = delta_lin - Pair::from_array(e);
-        let rate = rate_lin - Pair::from_array(de);
+        let delta = delta_lin - e;
+        let rate = rate_lin - de;
         let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
         let force = Pair::from_array(b.active) * (stiffness * f + damping * rate);
         let rest = force - (self.linear_stiffness * delta_lin + self.linear_damping * rate_lin);
