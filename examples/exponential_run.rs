@@ -91,7 +91,7 @@ fn main() {
         );
     }
     let modes = model.modes_of(0.0, &y0);
-    let (split, sys) = model.semilinear(modes, TorqueRamp::constant(torques));
+    let (split, _) = model.semilinear(modes, TorqueRamp::constant(torques));
     let h_max = std::env::var("STEPS")
         .map(|m| period / m.parse::<f64>().unwrap())
         .unwrap_or(0.0);
@@ -112,14 +112,15 @@ fn main() {
         let mut result = None;
         for _ in 0..3 {
             let mut exp = Exponential::new(&split, settings, 0.0, &y0).expect("modal form");
+            let (_, mut sys) = model.semilinear(modes, TorqueRamp::constant(torques));
             let clock = Instant::now();
             let mut states = Vec::with_capacity(periods);
             if std::env::var("ONE_CALL").is_ok() {
-                exp.advance_to(&sys, periods as f64 * period).unwrap();
+                exp.advance_to(&mut sys, periods as f64 * period).unwrap();
                 states = vec![exp.state(); periods];
             } else {
                 for k in 1..=periods {
-                    exp.advance_to(&sys, k as f64 * period).unwrap();
+                    exp.advance_to(&mut sys, k as f64 * period).unwrap();
                     states.push(exp.state());
                 }
             }
@@ -138,11 +139,14 @@ fn main() {
             }
         }
         println!(
-            "{{\"method\":\"krogstad\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"cpu_s_per_s\":{:.4}}}",
+            "{{\"method\":\"exponential\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"events\":{},\"cut\":{},\"aimed\":{},\"cpu_s_per_s\":{:.4}}}",
             error(&states),
             stats.steps as f64 / periods as f64,
             stats.rejected,
             stats.coefficient_sets,
+            stats.events,
+            stats.cut,
+            stats.aimed,
             best / simulated
         );
     }
@@ -185,7 +189,8 @@ pub fn step_only() {
     let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
     let y0 = sim.state();
     let period = 2.0 * PI / model.geometry().w_h;
-    let (split, sys) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let (split, mut sys) =
+        model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
     let settings = Settings {
         rtol: 0.1,
         scale: model.error_scales(torques),
@@ -195,7 +200,7 @@ pub fn step_only() {
     };
     let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
     let clock = Instant::now();
-    exp.advance_to(&sys, 10.0).unwrap();
+    exp.advance_to(&mut sys, 10.0).unwrap();
     let s = exp.stats();
     println!(
         "{{\"ns_per_step\":{:.1},\"steps\":{},\"sets\":{},\"y0\":{:e}}}",

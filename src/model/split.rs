@@ -6,37 +6,53 @@
 //! R: each helix's deflection without the transmission error, its rate, and the
 //! pinion half's angle and speed (the mesh phase under `meshPhase = angle`).
 
+use super::mesh::{N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE, SWITCH_PUSH};
 use super::modes::Branches;
 use super::trig;
-use super::{ContactModes, GearModel, TorqueRamp, N_DOF, N_STATES, PINION, ROTATION};
+use super::{
+    ContactLaw, ContactMode, ContactModes, GearModel, ModeChange, TorqueRamp, N_DOF, N_STATES,
+    PINION, ROTATION,
+};
 use crate::pair::Pair;
 use crate::solver::exponential::{Semilinear, Splitting};
+use crate::solver::Event;
 
 /// Readings: delta_0, delta_1 (without e), their rates, theta_p0, theta_p1, their rates.
 pub const N_READINGS: usize = 8;
 /// Inputs: the mesh forces' rest of each helix, the motor and load torques, gravity (1).
 pub const N_INPUTS: usize = 5;
 
-/// The model in held contact modes under a torque ramp, as a semilinear system.
+/// The model under a torque ramp, as a semilinear system whose contact modes change at
+/// located switches (`Semilinear::switch`, as `GearSystem::switch`).
 #[derive(Clone, Debug)]
 pub struct MeshInputs<'a> {
     pub model: &'a GearModel,
     pub inputs: TorqueRamp,
+    modes: ContactModes,
     branches: Branches,
+    /// The mode changes since this system was made, in order.
+    pub changes: Vec<ModeChange>,
     /// The mesh's part in L: active spring K_mean and active c_0 of each helix.
     linear_stiffness: Pair,
     linear_damping: Pair,
 }
 
 impl GearModel {
-    /// The semilinear form of the model in `modes` (`MeshInputs`).
+    /// The semilinear form of the model (`MeshInputs`) starting in `modes`. L holds each
+    /// helix's mesh in contact (K_mean, c_0) whatever the modes: a mode without a spring
+    /// or a damper takes it back through its input, so that L and its modal form stay
+    /// the same across switches.
     pub fn semilinear(
         &self,
         modes: ContactModes,
         inputs: TorqueRamp,
     ) -> (Splitting<N_STATES, N_READINGS, N_INPUTS>, MeshInputs<'_>) {
         let b = self.branches(modes);
-        let (active, spring) = (Pair::from_array(b.active), Pair::from_array(b.spring));
+        let contact = self.branches([ContactMode::Drive; 2]);
+        let (active, spring) = (
+            Pair::from_array(contact.active),
+            Pair::from_array(contact.spring),
+        );
         let linear_stiffness = active * spring * Pair::splat(self.coeffs.k_mn);
         let linear_damping = active * Pair::splat(self.coeffs.c0);
         let (ks, cs) = (linear_stiffness.to_array(), linear_damping.to_array());
@@ -62,7 +78,7 @@ impl GearModel {
         // helix separated (no mesh force), per unit torque.
         let at_rest = |motor: f64, load: f64| {
             let mut dy = [0.0; N_STATES];
-            let separated = [super::ContactMode::Separated; 2];
+            let separated = [ContactMode::Separated; 2];
             let b = Branches {
                 active: [0.0; 2],
                 ..self.branches(separated)
@@ -92,7 +108,9 @@ impl GearModel {
         let sys = MeshInputs {
             model: self,
             inputs,
+            modes,
             branches: b,
+            changes: Vec::new(),
             linear_stiffness,
             linear_damping,
         };
@@ -100,19 +118,11 @@ impl GearModel {
     }
 }
 
-impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
-    /// The mesh forces' rests; the torques too under a ramp.
-    fn varying_inputs(&self) -> usize {
-        let rate = self.inputs.rate;
-        if rate.motor == 0.0 && rate.load == 0.0 {
-            2
-        } else {
-            N_INPUTS
-        }
-    }
-
+impl MeshInputs<'_> {
+    /// The deflections, their rates, the Kelvin-Voigt forces and the mesh forces' rests
+    /// (the inputs 0 and 1) at `t` from the readings `r`.
     #[inline(always)]
-    fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
+    fn mesh_at(&self, t: f64, r: &[f64; N_READINGS]) -> (Pair, Pair, Pair, Pair) {
         let m = self.model;
         let (c, l, b) = (&m.coeffs, &m.lanes, &self.branches);
         let (th, dth) = (Pair::new(r[4], r[5]), Pair::new(r[6], r[7]));
@@ -146,8 +156,93 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
         let delta = delta_lin - e;
         let rate = rate_lin - de;
         let f = Pair::from_array(b.spring) * (delta - Pair::from_array(b.offset));
-        let force = Pair::from_array(b.active) * (stiffness * f + damping * rate);
+        let kelvin_voigt = stiffness * f + damping * rate;
+        let force = Pair::from_array(b.active) * kelvin_voigt;
         let rest = force - (self.linear_stiffness * delta_lin + self.linear_damping * rate_lin);
+        (delta, rate, kelvin_voigt, rest)
+    }
+
+    /// The contact modes the system is in.
+    pub fn modes(&self) -> ContactModes {
+        self.modes
+    }
+}
+
+impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
+    const N_EVENTS: usize = N_SWITCHES;
+
+    /// The model's own right-hand side in the modes held.
+    fn rhs(&self, t: f64, y: &[f64; N_STATES], dy: &mut [f64; N_STATES]) {
+        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dy);
+    }
+
+    /// `GearModel::switching_functions` from the readings.
+    fn events(&self, t: f64, r: &[f64; N_READINGS], g: &mut [f64]) {
+        let c = &self.model.coeffs;
+        let (delta, _, kelvin_voigt, _) = self.mesh_at(t, r);
+        let (delta, kelvin_voigt) = (delta.to_array(), kelvin_voigt.to_array());
+        let no_tension = c.contact_law == ContactLaw::NoTension;
+        for i in 0..2 {
+            let base = SWITCHES_PER_HELIX * i;
+            g[base + SWITCH_DRIVE] = delta[i] - c.b_n;
+            g[base + SWITCH_BACK] = delta[i] + c.b_n;
+            g[base + SWITCH_PUSH] = if no_tension && self.modes[i] != ContactMode::Separated {
+                kelvin_voigt[i]
+            } else {
+                1.0
+            };
+        }
+    }
+
+    /// `GearSystem::switch`: each helix's next mode after its crossed functions.
+    fn switch(&mut self, t: f64, y: &[f64; N_STATES], events: &[Event]) -> Option<u32> {
+        let mut changed = None;
+        for i in 0..2 {
+            let (mut crossed, mut rising) = (0u32, 0u32);
+            for e in events.iter().filter(|e| e.index / SWITCHES_PER_HELIX == i) {
+                let k = e.index % SWITCHES_PER_HELIX;
+                crossed |= 1 << k;
+                if e.rising {
+                    rising |= 1 << k;
+                }
+            }
+            if crossed == 0 {
+                continue;
+            }
+            let from = self.modes[i];
+            let to = self.model.next_mode(i, from, crossed, rising, t, y);
+            if to != from {
+                self.modes[i] = to;
+                self.changes.push(ModeChange {
+                    time: t,
+                    helix: i,
+                    from,
+                    to,
+                });
+                // The contact force of `noTension` is redefined with the mode.
+                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
+                changed = Some(changed.unwrap_or(0) | push);
+            }
+        }
+        if changed.is_some() {
+            self.branches = self.model.branches(self.modes);
+        }
+        changed
+    }
+
+    /// The mesh forces' rests; the torques too under a ramp.
+    fn varying_inputs(&self) -> usize {
+        let rate = self.inputs.rate;
+        if rate.motor == 0.0 && rate.load == 0.0 {
+            2
+        } else {
+            N_INPUTS
+        }
+    }
+
+    #[inline(always)]
+    fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
+        let (_, _, _, rest) = self.mesh_at(t, r);
         let [r0, r1] = rest.to_array();
         let torques = self.inputs.at(t);
         *n = [r0, r1, torques.motor, torques.load, 1.0];

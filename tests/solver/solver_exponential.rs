@@ -139,7 +139,8 @@ fn run(rtol: f64, steps_per_period: Option<f64>) -> (f64, f64) {
         ..SolverOptions::default()
     };
     let mut reference = Simulation::from_state(params.clone(), options, torques, 0.0, y0).unwrap();
-    let (split, sys) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let (split, mut sys) =
+        model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
     let settings = Settings {
         rtol,
         scale: model.error_scales(torques),
@@ -152,7 +153,7 @@ fn run(rtol: f64, steps_per_period: Option<f64>) -> (f64, f64) {
     for k in 1..=periods {
         let t = k as f64 * period;
         reference.advance_to(t).unwrap();
-        exp.advance_to(&sys, t).unwrap();
+        exp.advance_to(&mut sys, t).unwrap();
         let (a, b) = (
             forces(t, exp.state()),
             reference.outputs().mesh.map(|m| m.force),
@@ -162,7 +163,8 @@ fn run(rtol: f64, steps_per_period: Option<f64>) -> (f64, f64) {
     (worst / f_st, exp.stats().steps as f64 / periods as f64)
 }
 
-/// Halving a fixed step divides the error by about 2^4.
+/// Halving a fixed step divides the error by about 2^4: stiff order 4 (Krogstad's
+/// four-stage method, tried first, showed 3.2 to 3.4 here, its stiff order 3).
 #[test]
 fn the_method_has_order_four_at_fixed_steps() {
     let errors: Vec<f64> = [12.0, 24.0, 48.0]
@@ -172,7 +174,7 @@ fn the_method_has_order_four_at_fixed_steps() {
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     println!("errors at 12, 24, 48 steps per period: {errors:?}, orders {orders:.2?}");
     for p in &orders {
-        assert!((3.3..5.0).contains(p), "order {p}");
+        assert!((3.6..4.8).contains(p), "order {p}");
     }
     assert!(
         errors[1] < 3e-5,
@@ -191,4 +193,71 @@ fn the_steps_follow_the_tolerance() {
         assert!(w[1].1 > 1.5 * w[0].1, "steps {:?}", runs);
         assert!(w[1].0 < w[0].0 / 5.0, "errors {:?}", runs);
     }
+}
+
+/// Through contact loss (6700 rpm): the contact modes at 8 points per mesh period agree
+/// with dopri5's at rtol 1e-12 over 25 periods, the steps end at the located switches
+/// (two per helix and period), and the forces at the periods' ends stay within 1e-4 F_st
+/// at rtol 1e-8.
+#[test]
+fn contact_loss_switches_where_dopri5_does() {
+    let torques = Torques::default();
+    let params = Params {
+        speed: 6700.0 * PI / 30.0,
+        ..Params::default()
+    };
+    let model = GearModel::loaded(params.clone(), Some(torques.motor)).unwrap();
+    let period = 2.0 * PI / model.geometry().w_h;
+    let f_st = model.static_force(torques);
+    let tight = SolverOptions {
+        rtol: 1e-12,
+        ..SolverOptions::default()
+    };
+    let y0 = Simulation::new(params.clone(), tight, torques, 0.0)
+        .unwrap()
+        .state();
+    let mut reference = Simulation::from_state(params.clone(), tight, torques, 0.0, y0).unwrap();
+    let (split, mut sys) =
+        model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+    let settings = Settings {
+        rtol: 1e-8,
+        scale: model.error_scales(torques),
+        h_max: 0.0,
+        h_min: 0.0,
+        max_steps_per_call: 0,
+    };
+    let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
+    let (mut worst, mut disagreements): (f64, usize) = (0.0, 0);
+    for k in 1..=25 * 8 {
+        let t = k as f64 * period / 8.0;
+        reference.advance_to(t).unwrap();
+        exp.advance_to(&mut sys, t).unwrap();
+        if sys.modes() != reference.modes() {
+            disagreements += 1;
+        }
+        if k % 8 == 0 {
+            let a = Simulation::from_state(
+                params.clone(),
+                SolverOptions::default(),
+                torques,
+                t,
+                exp.state(),
+            )
+            .unwrap()
+            .outputs()
+            .mesh
+            .map(|m| m.force);
+            let b = reference.outputs().mesh.map(|m| m.force);
+            worst = worst.max((a[0] - b[0]).abs()).max((a[1] - b[1]).abs());
+        }
+    }
+    let changes = sys.changes.len();
+    println!(
+        "6700 rpm, 25 periods: {changes} mode changes, {} located events, {disagreements} disagreements, force error {:.2e} F_st",
+        exp.stats().events,
+        worst / f_st
+    );
+    assert_eq!(disagreements, 0);
+    assert!((90..=110).contains(&changes), "{changes} mode changes");
+    assert!(worst / f_st < 1e-4, "force error {:e} F_st", worst / f_st);
 }

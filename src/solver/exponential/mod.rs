@@ -26,6 +26,20 @@ pub trait Semilinear<const N: usize, const K: usize, const M: usize> {
     fn varying_inputs(&self) -> usize {
         M
     }
+    /// The whole right-hand side L y + D n(t, R y) in the physical states, for the short
+    /// step that ends at a located event (`stepper.rs`, "Steps to an event").
+    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+    /// Number of event functions (at most `solver::MAX_EVENTS`).
+    const N_EVENTS: usize = 0;
+    /// The event functions at time `t` from the readings `r`: the integrator locates
+    /// their sign changes and ends a step there.
+    fn events(&self, _t: f64, _r: &[f64; K], _g: &mut [f64]) {}
+    /// At located `events` (time `t`, state `y`): the system may change its discrete
+    /// state. Returns None when nothing changed, else the mask of the event functions
+    /// whose definition changed with it (read anew; the others keep their signs).
+    fn switch(&mut self, _t: f64, _y: &[f64; N], _events: &[crate::solver::Event]) -> Option<u32> {
+        None
+    }
 }
 
 /// The constant parts of a semilinear system: L (row-major), R (one row per reading) and

@@ -22,6 +22,15 @@ pub enum Block {
 }
 
 impl Block {
+    /// B itself, row-major.
+    pub fn matrix(&self) -> [f64; 4] {
+        match *self {
+            Block::Oscillating { re, im } => [re, im, -im, re],
+            Block::Real { a, b } => [a, 0.0, 0.0, b],
+            Block::Rigid => [0.0, 1.0, 0.0, 0.0],
+        }
+    }
+
     /// phi_0(c h B) ... phi_3(c h B), each a 2 x 2 matrix, row-major.
     pub fn phis(&self, c: f64, h: f64) -> [[f64; 4]; 4] {
         match *self {
@@ -209,11 +218,7 @@ fn check(
     {
         let mut b = DMatrix::<f64>::zeros(n, n);
         for (k, block) in blocks.iter().enumerate() {
-            let m = match *block {
-                Block::Oscillating { re, im } => [re, im, -im, re],
-                Block::Real { a, b } => [a, 0.0, 0.0, b],
-                Block::Rigid => [0.0, 1.0, 0.0, 0.0],
-            };
+            let m = block.matrix();
             b[(2 * k, 2 * k)] = m[0];
             b[(2 * k, 2 * k + 1)] = m[1];
             b[(2 * k + 1, 2 * k)] = m[2];

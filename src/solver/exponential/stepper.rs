@@ -5,7 +5,8 @@
 use super::coefficients::{combine, dot, Coefficients};
 use super::modal::ModalForm;
 use super::{Semilinear, Splitting};
-use crate::solver::{Settings, SolverError};
+use crate::solver::events::locate;
+use crate::solver::{Event, Settings, SolverError, MAX_EVENTS};
 
 /// Step sizes are 2^(k / 8) s: the controller's choice is rounded down onto this ladder
 /// (`rung_below`), so that a run at a steady step reuses a few coefficient sets.
@@ -56,14 +57,16 @@ fn rung_below(h: f64) -> f64 {
     power * RUNGS[j]
 }
 /// Coefficient sets kept: the ladder's last used rungs and the last exact final steps.
-const KEPT: usize = 6;
-/// The end of a call is approached in equal steps from this many natural steps away.
-const APPROACH: f64 = 64.0;
+const KEPT: usize = 24;
+/// The substeps of the classical Runge-Kutta method (`search_event`) span at most
+/// SUBSTEP / |lambda|max: within its stability on the imaginary axis (2.8), and accurate
+/// enough for at most one natural step per call or event.
+const SUBSTEP: f64 = 1.0;
 /// PI control of an error estimate of order 4 (docs/decisions.md): the exponent of the
 /// current error 1/4 - 0.75 beta, of the previous one beta.
 const BETA: f64 = 0.08;
 const ALPHA: f64 = 0.25 - 0.75 * BETA;
-const SAFETY: f64 = 0.9;
+const SAFETY: f64 = 0.8;
 
 /// What the integrator has done.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -74,6 +77,14 @@ pub struct ExponentialStats {
     pub input_evals: u64,
     /// Coefficient sets computed (`Coefficients::new`).
     pub coefficient_sets: u64,
+    /// Located events (steps ended at them).
+    pub events: u64,
+    /// Steps not taken because an event function changed sign within them.
+    pub cut: u64,
+    /// Steps ended at a located crossing.
+    pub aimed: u64,
+    /// Evaluations of the whole right-hand side (steps to an event).
+    pub rhs_evals: u64,
 }
 
 #[derive(Clone, Debug)]
@@ -93,10 +104,17 @@ pub struct Exponential<const N: usize, const K: usize, const M: usize> {
     h: f64,
     /// log2 of the previous accepted step's error (floored at 1e-4; `rough_log2`).
     log_err_prev: f64,
-    /// The equal steps the rest of the call is split into: (size, steps left).
-    approach: Option<(f64, u32)>,
     kept: Vec<Coefficients<N, K, M>>,
     stats: ExponentialStats,
+    /// The event functions at the current time and their sign bits (None: not read).
+    g: [f64; MAX_EVENTS],
+    signs: Option<u32>,
+    /// A located event's time, where the next step ends.
+    aim: Option<f64>,
+    /// |lambda|max of L (1/s): the substeps to an event are within its stability.
+    fastest: f64,
+    /// R, the readings of the physical states.
+    physical: [[f64; N]; K],
 }
 
 impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
@@ -112,7 +130,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 "non-finite initial time or state".into(),
             ));
         }
-        let form = ModalForm::new(&split.linear, &settings.scale).map_err(|e| {
+        let form: ModalForm<N> = ModalForm::new(&split.linear, &settings.scale).map_err(|e| {
             SolverError::BadState(format!("no modal form of the linear part: {}", e.0))
         })?;
         let reading = std::array::from_fn(|r| {
@@ -130,6 +148,14 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             })
         });
         let inv_tol = std::array::from_fn(|i| 1.0 / (settings.rtol * settings.scale[i]));
+        let fastest = form
+            .blocks
+            .iter()
+            .map(|b| {
+                let m = b.matrix();
+                m[0].hypot(m[1]).max(m[3].abs())
+            })
+            .fold(0.0, f64::max);
         let q = std::array::from_fn(|r| dot(&form.inverse[r], y0));
         let r = std::array::from_fn(|k| dot(&reading[k], &q));
         Ok(Exponential {
@@ -145,9 +171,13 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             n_valid: false,
             h: 0.0,
             log_err_prev: rough_log2(1e-4),
-            approach: None,
             kept: Vec::with_capacity(KEPT),
             stats: ExponentialStats::default(),
+            g: [0.0; MAX_EVENTS],
+            signs: None,
+            aim: None,
+            fastest,
+            physical: split.readings,
         })
     }
 
@@ -179,7 +209,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     /// operations, the same order of every sum).
     pub fn advance_to<S: Semilinear<N, K, M>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
     ) -> Result<(), SolverError> {
         #[cfg(target_arch = "x86_64")]
@@ -194,7 +224,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     #[target_feature(enable = "avx")]
     fn advance_avx<S: Semilinear<N, K, M>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
     ) -> Result<(), SolverError> {
         self.advance_body(sys, t_end)
@@ -203,11 +233,21 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     #[inline(always)]
     fn advance_body<S: Semilinear<N, K, M>>(
         &mut self,
-        sys: &S,
+        sys: &mut S,
         t_end: f64,
     ) -> Result<(), SolverError> {
         if !(t_end.is_finite() && t_end >= self.t) {
             return Err(SolverError::BadTime { t: self.t, t_end });
+        }
+        if S::N_EVENTS > MAX_EVENTS {
+            return Err(SolverError::Settings {
+                field: "N_EVENTS",
+                message: format!("{} events, at most {MAX_EVENTS}", S::N_EVENTS),
+            });
+        }
+        if self.signs.is_none() {
+            sys.events(self.t, &self.r, &mut self.g[..S::N_EVENTS]);
+            self.signs = Some(sign_bits(&self.g[..S::N_EVENTS]));
         }
         if !self.n_valid {
             sys.inputs(self.t, &self.r, &mut self.n);
@@ -233,33 +273,36 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 self.h = self.h.min(self.settings.h_max);
             }
             let remaining = t_end - self.t;
-            // Within APPROACH natural steps of the end, the rest of the call is split
-            // into equal steps, kept until the end: calls of one length then reuse one
-            // coefficient set instead of a fresh last step each.
-            let (h, last) = match self.approach {
-                Some((h, left)) if left > 0 => (h, left == 1),
-                _ if remaining <= APPROACH * self.h => {
-                    let steps = (remaining / self.h).ceil().max(1.0);
-                    let h = remaining / steps;
-                    self.approach = Some((h, steps as u32));
-                    (h, steps == 1.0)
-                }
-                _ => (rung_below(self.h), false),
-            };
+            let aimed = self.aim.take().filter(|&te| te > self.t && te <= t_end);
+            let rung = rung_below(self.h);
+            if aimed.is_none() && remaining > rung {
+                self.stats.steps += 1;
+            }
+            if aimed.is_some() || remaining <= rung {
+                // A step saw a crossing (the search integrates its span again), or less
+                // than a step is left: the classical Runge-Kutta method on the whole
+                // right-hand side, in substeps within its stability on L's fastest
+                // modes, up to the first crossing or the end (`search_event`): no
+                // coefficient set for one odd step size.
+                let t_hi = aimed.unwrap_or(t_end);
+                self.stats.aimed += u64::from(aimed.is_some());
+                let (crossed, g_new) = self.search_event(sys, t_hi);
+                self.fire(sys, crossed, &g_new);
+                continue;
+            }
+            let (h, last) = (rung, false);
+
             let index = self.coefficients_for(h);
             let c = &self.kept[index];
             let (err, stages, r_end, n_end) = attempt(c, sys, self.t, &self.q, &self.n);
             self.stats.input_evals += 5;
-            self.stats.steps += 1;
             if !(err.is_finite()) {
                 self.stats.rejected += 1;
-                self.approach = None;
                 self.h = h * 0.2;
                 continue;
             }
             if err > 1.0 {
                 self.stats.rejected += 1;
-                self.approach = None;
                 let factor = (SAFETY * rough_exp2(-0.25 * rough_log2(err))).max(0.2);
                 self.h = h * factor;
                 if self.h < self.settings.h_min {
@@ -293,15 +336,26 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             if !q.iter().all(|v| v.is_finite()) {
                 return Err(SolverError::NonFinite { t: self.t });
             }
+            let t_new = if last { t_end } else { self.t + h };
+            let mut g_new = [0.0; MAX_EVENTS];
+            let mut crossed = 0;
+            if S::N_EVENTS > 0 {
+                sys.events(t_new, &r_end, &mut g_new[..S::N_EVENTS]);
+                crossed = sign_bits(&g_new[..S::N_EVENTS]) ^ self.signs.unwrap_or(0);
+                if crossed != 0 {
+                    // The step is not taken: the search for the first crossing integrates
+                    // the same span again (`search_event`).
+                    self.stats.cut += 1;
+                    self.aim = Some(t_new);
+                    continue;
+                }
+            }
             self.q = q;
             self.r = r_end;
             self.n = n_end;
-            self.t = if last { t_end } else { self.t + h };
-            if let Some((_, left)) = self.approach.as_mut() {
-                *left -= 1;
-                if *left == 0 {
-                    self.approach = None;
-                }
+            self.t = t_new;
+            if S::N_EVENTS > 0 {
+                self.fire(sys, crossed, &g_new);
             }
             let log_err = rough_log2(err.max(1e-4));
             let factor = SAFETY * rough_exp2(BETA * self.log_err_prev - ALPHA * log_err);
@@ -309,6 +363,164 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             self.h = h * factor.clamp(0.2, 5.0);
         }
         Ok(())
+    }
+
+    /// From the current time towards `t_hi` (at most one natural step on) by classical
+    /// Runge-Kutta substeps of at most 2 / |lambda|max, L's fastest mode (|h lambda| <= 2
+    /// lies within its stability on the imaginary axis, 2.8), up to the first substep
+    /// whose end shows an event function's new sign; there the crossing is located on
+    /// the substep's cubic Hermite interpolant of the readings and the substep taken
+    /// again to it. Updates the modal state, the readings and the inputs, and returns the
+    /// crossed functions and their values at the end.
+    fn search_event<S: Semilinear<N, K, M>>(
+        &mut self,
+        sys: &S,
+        t_hi: f64,
+    ) -> (u32, [f64; MAX_EVENTS]) {
+        let e = S::N_EVENTS;
+        let old = self.signs.unwrap_or(0);
+        let span = t_hi - self.t;
+        let substeps = (span * self.fastest / SUBSTEP).ceil().max(1.0);
+        let h = span / substeps;
+        let mut y = self.state();
+        let mut f = [0.0; N];
+        sys.rhs(self.t, &y, &mut f);
+        let (mut t, mut g) = (self.t, self.g);
+        let mut evals = 1;
+        let mut out = (0, g);
+        let mut target = (t + h).min(t_hi);
+        // Each pass integrates to `target` and looks for a crossing there; a located
+        // crossing whose substep still shows the old sign (the interpolant's error) is
+        // searched again from it, within the same substep. Bounded.
+        for _ in 0..(substeps as usize + 32) {
+            let y_next = rk4(sys, t, &y, &f, target - t);
+            let mut f_next = [0.0; N];
+            sys.rhs(target, &y_next, &mut f_next);
+            evals += 4;
+            let r_next = self.physical_readings(&y_next);
+            let mut g_next = [0.0; MAX_EVENTS];
+            sys.events(target, &r_next, &mut g_next[..e]);
+            let crossed = sign_bits(&g_next[..e]) ^ old;
+            if crossed == 0 {
+                (t, y, f, g) = (target, y_next, f_next, g_next);
+                out = (0, g);
+                if t >= t_hi {
+                    break;
+                }
+                target = (t + h).min(t_hi);
+                if t_hi - target < 1e-3 * h {
+                    target = t_hi;
+                }
+                continue;
+            }
+            // The first crossing within [t, target].
+            let (r0, r1) = (self.physical_readings(&y), r_next);
+            let (d0, d1) = (self.physical_readings(&f), self.physical_readings(&f_next));
+            let dt = target - t;
+            let t_start = t;
+            let at = |time: f64| -> [f64; K] {
+                let s = (time - t_start) / dt;
+                let (h00, h10) = (
+                    (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s),
+                    s * (1.0 - s) * (1.0 - s),
+                );
+                let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
+                std::array::from_fn(|k| {
+                    h00 * r0[k] + dt * h10 * d0[k] + h01 * r1[k] + dt * h11 * d1[k]
+                })
+            };
+            let width = (dt * 1e-12).max(4.0 * f64::EPSILON * target.abs());
+            let mut first = target;
+            let mut scratch = [0.0; MAX_EVENTS];
+            for i in (0..e).filter(|i| crossed & (1 << i) != 0) {
+                let bracket = locate(
+                    |time| {
+                        sys.events(time, &at(time), &mut scratch[..e]);
+                        scratch[i]
+                    },
+                    g_next[i] > 0.0,
+                    t,
+                    g[i],
+                    target,
+                    g_next[i],
+                    width,
+                );
+                first = first.min(bracket.hi);
+            }
+            if first >= target || target - first <= width {
+                (t, y) = (target, y_next);
+                out = (crossed, g_next);
+                break;
+            }
+            let y_first = rk4(sys, t, &y, &f, first - t);
+            evals += 3;
+            let r_first = self.physical_readings(&y_first);
+            let mut g_first = [0.0; MAX_EVENTS];
+            sys.events(first, &r_first, &mut g_first[..e]);
+            let at_first = sign_bits(&g_first[..e]) ^ old;
+            if at_first != 0 {
+                (t, y) = (first, y_first);
+                out = (at_first, g_first);
+                break;
+            }
+            // Still before the crossing: go on from there to the same target.
+            let mut f_first = [0.0; N];
+            sys.rhs(first, &y_first, &mut f_first);
+            evals += 1;
+            (t, y, f, g) = (first, y_first, f_first, g_first);
+            out = (0, g);
+        }
+        self.stats.rhs_evals += evals;
+        self.q = std::array::from_fn(|r| dot(&self.form.inverse[r], &y));
+        self.r = std::array::from_fn(|k| dot(&self.reading[k], &self.q));
+        self.t = t;
+        sys.inputs(t, &self.r, &mut self.n);
+        self.stats.input_evals += 1;
+        out
+    }
+
+    /// The readings R y of a physical state (or R y' of its rate).
+    fn physical_readings(&self, y: &[f64; N]) -> [f64; K] {
+        std::array::from_fn(|k| dot(&self.physical[k], y))
+    }
+
+    /// The events `crossed` at the current time (g_new their functions): the system may
+    /// switch, and the functions are read anew (the crossed ones keep their new signs,
+    /// which a fresh reading at round-off from zero could not tell).
+    fn fire<S: Semilinear<N, K, M>>(
+        &mut self,
+        sys: &mut S,
+        crossed: u32,
+        g_new: &[f64; MAX_EVENTS],
+    ) {
+        let e = S::N_EVENTS;
+        let new_signs = sign_bits(&g_new[..e]);
+        self.g[..e].copy_from_slice(&g_new[..e]);
+        self.signs = Some(new_signs);
+        if crossed == 0 {
+            return;
+        }
+        self.stats.events += 1;
+        let events: Vec<Event> = (0..e)
+            .filter(|i| crossed & (1 << i) != 0)
+            .map(|index| Event {
+                time: self.t,
+                index,
+                rising: new_signs & (1 << index) != 0,
+            })
+            .collect();
+        let y = self.state();
+        if let Some(redefined) = sys.switch(self.t, &y, &events) {
+            sys.inputs(self.t, &self.r, &mut self.n);
+            let mut fresh = [0.0; MAX_EVENTS];
+            sys.events(self.t, &self.r, &mut fresh[..e]);
+            let mut signs = new_signs;
+            for i in (0..e).filter(|i| redefined & (1 << i) != 0) {
+                self.g[i] = fresh[i];
+                signs = signs & !(1 << i) | (sign_bits(&fresh[i..i + 1]) << i);
+            }
+            self.signs = Some(signs);
+        }
     }
 
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
@@ -329,6 +541,30 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         self.stats.coefficient_sets += 1;
         self.kept.len() - 1
     }
+}
+
+/// One classical Runge-Kutta step of `h` from (t, y), f = rhs(t, y).
+fn rk4<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usize>(
+    sys: &S,
+    t: f64,
+    y: &[f64; N],
+    f: &[f64; N],
+    h: f64,
+) -> [f64; N] {
+    let (mut k2, mut k3, mut k4) = ([0.0; N], [0.0; N], [0.0; N]);
+    let stage = |k: &[f64; N], c: f64| -> [f64; N] { std::array::from_fn(|i| y[i] + c * h * k[i]) };
+    sys.rhs(t + 0.5 * h, &stage(f, 0.5), &mut k2);
+    sys.rhs(t + 0.5 * h, &stage(&k2, 0.5), &mut k3);
+    sys.rhs(t + h, &stage(&k3, 1.0), &mut k4);
+    std::array::from_fn(|i| y[i] + h / 6.0 * (f[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+}
+
+/// Bit i set where g_i > 0.
+fn sign_bits(g: &[f64]) -> u32 {
+    g.iter().enumerate().fold(
+        0,
+        |bits, (i, &v)| if v > 0.0 { bits | 1 << i } else { bits },
+    )
 }
 
 /// One step from (t, q) with readings r and inputs n there: the scaled error, the
