@@ -78,16 +78,6 @@ fn the_modal_form_reproduces_the_linear_flow() {
         let form =
             ModalForm::<N_STATES>::new(&split.linear, &model.state_scales()).expect("modal form");
         let found = form.blocks.iter().filter(|b| **b == Block::Rigid).count();
-        for (k, _) in form
-            .blocks
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| **b == Block::Rigid)
-        {
-            let x: Vec<String> = (0..12)
-                .map(|i| format!("{:.3}", form.basis[i][2 * k]))
-                .collect();
-        }
         assert_eq!(found, rigid, "{modes:?}: rigid motions");
         let h = 2e-6;
         // In the state scales, where hL's entries are of the size of its eigenvalues.

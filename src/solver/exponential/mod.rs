@@ -6,9 +6,12 @@
 //! L's flow is exact in its modal form (`modal.rs`), so the step follows the accuracy
 //! the inputs ask for, not the stability of L's fastest modes.
 
+mod attempt;
 mod coefficients;
+mod ladder;
 mod modal;
 mod phi;
+mod search;
 mod stepper;
 
 pub use coefficients::Coefficients;

@@ -228,7 +228,7 @@ fn check(
         for c in 0..n {
             let scale = (a.norm() + largest) * v.column(c).norm();
             let r = residual.column(c).norm();
-            if !(r <= 1e-10 * scale) {
+            if r.is_nan() || r > 1e-10 * scale {
                 return Err(ModalError(format!(
                     "residual {:.1e} of basis vector {c}",
                     r / scale
@@ -336,7 +336,7 @@ fn eigenspace(
     }
     let small = x.adjoint() * a * &x;
     let off = (&small - DMatrix::identity(s, s) * mu).norm();
-    if !(off <= 1e-7 * largest) {
+    if off.is_nan() || off > 1e-7 * largest {
         return Err(ModalError(format!(
             "eigenvalue {mu} of multiplicity {s} is not semisimple (|S - mu I| = {off:.1e})"
         )));
