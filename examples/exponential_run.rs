@@ -1,9 +1,16 @@
-//! The exponential integrator (`solver::exponential`) against `dopri5` on the paper's
-//! case in permanent contact: the mesh forces' error at the mesh periods' ends against
-//! `dopri5` at rtol 1e-12, steps per period, CPU per simulated second; one JSON line per
-//! run.
+//! The benchmark of the exponential integrator (`solver::exponential`, docs/decisions.md
+//! "A stiff-aware integrator") against `dopri5` on the paper's case (5000 rpm in
+//! permanent contact, 6700 rpm through contact loss): the mesh forces' error at the mesh
+//! periods' ends against `dopri5` at rtol 1e-12, the steps per mesh period (attempts,
+//! rejected ones included) and the CPU per simulated second (the best of three runs of
+//! calls one mesh period long), one JSON line per method and tolerance.
 //!
 //!     cargo run --release --example exponential_run -- [speed_rpm] [periods]
+//!
+//! `STEPS=m`: the exponential method at a fixed step of T_mesh / m (its error control
+//! off). `STEP_ONLY=1`: nanoseconds per step at T_mesh / 24 over 0.2 s in one call (for
+//! callgrind). `INPUTS=1`, `SETS=1`: nanoseconds per evaluation of the inputs, and
+//! microseconds per coefficient set. `PER_PERIOD=1`: the error every twentieth period.
 
 use double_helical_gear::model::{GearModel, Params, TorqueRamp, Torques, N_STATES};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
@@ -50,17 +57,24 @@ fn main() {
             .expect("state builds");
         sim.outputs().mesh.map(|m| m.force)
     };
+    // The best of three runs, as for the exponential method below.
     let run_dopri = |rtol: f64| {
-        let mut sim =
-            Simulation::from_state(params.clone(), options(rtol), torques, 0.0, y0).unwrap();
-        let clock = Instant::now();
-        let mut states = Vec::with_capacity(periods);
-        for k in 1..=periods {
-            sim.advance_to(k as f64 * period).unwrap();
-            states.push(sim.state());
+        let mut best = f64::INFINITY;
+        let mut result = None;
+        for _ in 0..3 {
+            let mut sim =
+                Simulation::from_state(params.clone(), options(rtol), torques, 0.0, y0).unwrap();
+            let clock = Instant::now();
+            let mut states = Vec::with_capacity(periods);
+            for k in 1..=periods {
+                sim.advance_to(k as f64 * period).unwrap();
+                states.push(sim.state());
+            }
+            best = best.min(clock.elapsed().as_secs_f64());
+            result = Some((states, sim.stats().steps));
         }
-        let cpu = clock.elapsed().as_secs_f64();
-        (states, sim.stats().steps, cpu)
+        let (states, steps) = result.unwrap();
+        (states, steps, best)
     };
     let (reference, ..) = run_dopri(1e-12);
     let reference: Vec<[f64; 2]> = reference
@@ -115,14 +129,9 @@ fn main() {
             let (_, mut sys) = model.semilinear(modes, TorqueRamp::constant(torques));
             let clock = Instant::now();
             let mut states = Vec::with_capacity(periods);
-            if std::env::var("ONE_CALL").is_ok() {
-                exp.advance_to(&mut sys, periods as f64 * period).unwrap();
-                states = vec![exp.state(); periods];
-            } else {
-                for k in 1..=periods {
-                    exp.advance_to(&mut sys, k as f64 * period).unwrap();
-                    states.push(exp.state());
-                }
+            for k in 1..=periods {
+                exp.advance_to(&mut sys, k as f64 * period).unwrap();
+                states.push(exp.state());
             }
             best = best.min(clock.elapsed().as_secs_f64());
             result = Some((states, exp.stats()));
@@ -200,7 +209,7 @@ pub fn step_only() {
     };
     let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
     let clock = Instant::now();
-    exp.advance_to(&mut sys, 10.0).unwrap();
+    exp.advance_to(&mut sys, 0.2).unwrap();
     let s = exp.stats();
     println!(
         "{{\"ns_per_step\":{:.1},\"steps\":{},\"sets\":{},\"y0\":{:e}}}",

@@ -166,20 +166,11 @@ impl MeshInputs<'_> {
     pub fn modes(&self) -> ContactModes {
         self.modes
     }
-}
 
-impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
-    const N_EVENTS: usize = N_SWITCHES;
-
-    /// The model's own right-hand side in the modes held.
-    fn rhs(&self, t: f64, y: &[f64; N_STATES], dy: &mut [f64; N_STATES]) {
-        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dy);
-    }
-
-    /// `GearModel::switching_functions` from the readings.
-    fn events(&self, t: f64, r: &[f64; N_READINGS], g: &mut [f64]) {
+    /// The switching functions from the deflections and the Kelvin-Voigt forces.
+    #[inline(always)]
+    fn switching(&self, delta: Pair, kelvin_voigt: Pair, g: &mut [f64]) {
         let c = &self.model.coeffs;
-        let (delta, _, kelvin_voigt, _) = self.mesh_at(t, r);
         let (delta, kelvin_voigt) = (delta.to_array(), kelvin_voigt.to_array());
         let no_tension = c.contact_law == ContactLaw::NoTension;
         for i in 0..2 {
@@ -192,6 +183,37 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
                 1.0
             };
         }
+    }
+}
+
+impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
+    const N_EVENTS: usize = N_SWITCHES;
+
+    /// The model's own right-hand side in the modes held.
+    fn rhs(&self, t: f64, y: &[f64; N_STATES], dy: &mut [f64; N_STATES]) {
+        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dy);
+    }
+
+    /// `GearModel::switching_functions` from the readings.
+    fn events(&self, t: f64, r: &[f64; N_READINGS], g: &mut [f64]) {
+        let (delta, _, kelvin_voigt, _) = self.mesh_at(t, r);
+        self.switching(delta, kelvin_voigt, g);
+    }
+
+    /// One evaluation of the mesh for both.
+    #[inline(always)]
+    fn inputs_and_events(
+        &self,
+        t: f64,
+        r: &[f64; N_READINGS],
+        n: &mut [f64; N_INPUTS],
+        g: &mut [f64],
+    ) {
+        let (delta, _, kelvin_voigt, rest) = self.mesh_at(t, r);
+        self.switching(delta, kelvin_voigt, g);
+        let [r0, r1] = rest.to_array();
+        let torques = self.inputs.at(t);
+        *n = [r0, r1, torques.motor, torques.load, 1.0];
     }
 
     /// `GearSystem::switch`: each helix's next mode after its crossed functions.

@@ -6,7 +6,8 @@ use super::coefficients::{combine, dot, Coefficients};
 use super::Semilinear;
 
 /// One step from (t, q) with readings r and inputs n there: the scaled error, the
-/// inputs of stages 2 to 4, and the readings and inputs at the step's end.
+/// inputs of stages 4 and 5, and the readings and inputs at the step's end (its event
+/// functions in `g_end`).
 #[inline(always)]
 #[allow(clippy::type_complexity)]
 pub(super) fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usize>(
@@ -15,6 +16,7 @@ pub(super) fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, co
     t: f64,
     q: &[f64; N],
     n1: &[f64; M],
+    g_end: &mut [f64],
 ) -> (f64, [[f64; M]; 2], [f64; K], [f64; M]) {
     let h = c.h;
     let add = |a: [f64; K], b: [f64; K]| -> [f64; K] { std::array::from_fn(|k| a[k] + b[k]) };
@@ -41,7 +43,7 @@ pub(super) fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, co
         add(combine(&c.end4, &n4), combine(&c.end5, &n5)),
     );
     let mut n_end = [0.0; M];
-    sys.inputs(t + h, &r_end, &mut n_end);
+    sys.inputs_and_events(t + h, &r_end, &mut n_end, g_end);
     let d: [f64; M] = std::array::from_fn(|j| 2.0 * n5[j] - n23[j]);
     let err2: f64 = (0..M).map(|a| d[a] * dot(&c.gram[a], &d)).sum();
     (err2.max(0.0).sqrt(), [n4, n5], r_end, n_end)

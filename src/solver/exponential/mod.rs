@@ -37,6 +37,13 @@ pub trait Semilinear<const N: usize, const K: usize, const M: usize> {
     /// The event functions at time `t` from the readings `r`: the integrator locates
     /// their sign changes and ends a step there.
     fn events(&self, _t: f64, _r: &[f64; K], _g: &mut [f64]) {}
+    /// `inputs` and `events` at once (a step's end needs both): a system may share
+    /// their work.
+    #[inline(always)]
+    fn inputs_and_events(&self, t: f64, r: &[f64; K], n: &mut [f64; M], g: &mut [f64]) {
+        self.inputs(t, r, n);
+        self.events(t, r, g);
+    }
     /// At located `events` (time `t`, state `y`): the system may change its discrete
     /// state. Returns None when nothing changed, else the mask of the event functions
     /// whose definition changed with it (read anew; the others keep their signs).

@@ -186,6 +186,7 @@ fn rk4<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usize>(
 }
 
 /// Bit i set where g_i > 0.
+#[inline(always)]
 pub(super) fn sign_bits(g: &[f64]) -> u32 {
     g.iter().enumerate().fold(
         0,

@@ -248,7 +248,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
 
             let index = self.coefficients_for(h);
             let c = &self.kept[index];
-            let (err, stages, r_end, n_end) = attempt(c, sys, self.t, &self.q, &self.n);
+            let mut g_new = [0.0; MAX_EVENTS];
+            let (err, stages, r_end, n_end) =
+                attempt(c, sys, self.t, &self.q, &self.n, &mut g_new[..S::N_EVENTS]);
             self.stats.input_evals += 5;
             if !(err.is_finite()) {
                 self.stats.rejected += 1;
@@ -291,10 +293,8 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 return Err(SolverError::NonFinite { t: self.t });
             }
             let t_new = if last { t_end } else { self.t + h };
-            let mut g_new = [0.0; MAX_EVENTS];
             let mut crossed = 0;
             if S::N_EVENTS > 0 {
-                sys.events(t_new, &r_end, &mut g_new[..S::N_EVENTS]);
                 crossed = sign_bits(&g_new[..S::N_EVENTS]) ^ self.signs.unwrap_or(0);
                 if crossed != 0 {
                     // The step is not taken: the search for the first crossing integrates
