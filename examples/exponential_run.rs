@@ -11,6 +11,9 @@
 //! off). `STEP_ONLY=1`: nanoseconds per step at T_mesh / 24 over 0.2 s in one call (for
 //! callgrind). `INPUTS=1`, `SETS=1`: nanoseconds per evaluation of the inputs, and
 //! microseconds per coefficient set. `PER_PERIOD=1`: the error every twentieth period.
+//! `LOCAL=1`: the error estimate of one step of T/8 ... T/32 against its true error, from
+//! eight states of a mesh period. `TIME_PHASE=1`: under `meshPhase = time`. `KEEP=1` with
+//! `STEPS`: the tolerance kept, the steps capped at T/m.
 
 use double_helical_gear::model::{GearModel, Params, TorqueRamp, Torques, N_STATES};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
@@ -40,6 +43,11 @@ fn main() {
     let periods = args.get(1).copied().unwrap_or(400.0) as usize;
     let params = Params {
         speed: speed_rpm * PI / 30.0,
+        mesh_phase: if std::env::var("TIME_PHASE").is_ok() {
+            double_helical_gear::model::MeshPhase::Time
+        } else {
+            double_helical_gear::model::MeshPhase::Angle
+        },
         ..Params::default()
     };
     let torques = Torques::default();
@@ -103,6 +111,46 @@ fn main() {
             steps as f64 / periods as f64,
             cpu / simulated
         );
+    }
+    if std::env::var("LOCAL").is_ok() {
+        // The estimate against the true local error: one step of T/m from 8 states of a
+        // period on the reference, the true end by dopri5 at rtol 1e-12 from the same
+        // state, both in the scaled RMS norm of rtol 1e-6.
+        let scale = model.error_scales(torques);
+        let mut sim =
+            Simulation::from_state(params.clone(), options(1e-12), torques, 0.0, y0).unwrap();
+        for j in 0..8 {
+            let t0 = 50.0 * period + j as f64 * period / 8.0;
+            sim.advance_to(t0).unwrap();
+            let y = sim.state();
+            let mut line = format!("phase {j}/8:");
+            for m in [8.0, 12.0, 16.0, 24.0, 32.0] {
+                let h = period / m;
+                let (split, mut sys) =
+                    model.semilinear(model.modes_of(t0, &y), TorqueRamp::constant(torques));
+                let settings = Settings {
+                    rtol: 1e-6,
+                    scale,
+                    h_max: 0.0,
+                    h_min: 0.0,
+                    max_steps_per_call: 0,
+                };
+                let mut exp = Exponential::new(&split, settings, t0, &y).unwrap();
+                let (est, y1) = exp.trial(&mut sys, h);
+                let mut truth =
+                    Simulation::from_state(params.clone(), options(1e-12), torques, t0, y).unwrap();
+                truth.advance_to(t0 + h).unwrap();
+                let yt = truth.state();
+                let err = ((0..N_STATES)
+                    .map(|i| ((y1[i] - yt[i]) / (1e-6 * scale[i])).powi(2))
+                    .sum::<f64>()
+                    / N_STATES as f64)
+                    .sqrt();
+                line += &format!(" T/{m}: est {est:.2e} true {err:.2e} |");
+            }
+            println!("{line}");
+        }
+        return;
     }
     let modes = model.modes_of(0.0, &y0);
     let (split, _) = model.semilinear(modes, TorqueRamp::constant(torques));

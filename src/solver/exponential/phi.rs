@@ -30,7 +30,7 @@ impl C64 {
         )
     }
     fn abs(self) -> f64 {
-        self.re.hypot(self.im)
+        (self.re * self.re + self.im * self.im).sqrt()
     }
 }
 

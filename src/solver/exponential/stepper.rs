@@ -107,7 +107,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             .iter()
             .map(|b| {
                 let m = b.matrix();
-                m[0].hypot(m[1]).max(m[3].abs())
+                (m[0] * m[0] + m[1] * m[1]).sqrt().max(m[3].abs())
             })
             .fold(0.0, f64::max);
         let q = std::array::from_fn(|r| dot(&form.inverse[r], y0));
@@ -317,6 +317,27 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             self.h = h * factor.clamp(0.2, 5.0);
         }
         Ok(())
+    }
+
+    /// One step of `h` from the current state, not taken: its scaled error estimate and
+    /// the state it would reach (for measuring the estimate against the true error).
+    pub fn trial<S: Semilinear<N, K, M>>(&mut self, sys: &mut S, h: f64) -> (f64, [f64; N]) {
+        if !self.n_valid {
+            sys.inputs(self.t, &self.r, &mut self.n);
+            self.n_valid = true;
+        }
+        let index = self.coefficients_for(h);
+        let c = &self.kept[index];
+        let mut g = [0.0; MAX_EVENTS];
+        let (err, [n4, n5], ..) = attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
+        let mut q = [0.0; N];
+        for (i, qi) in q.iter_mut().enumerate() {
+            *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
+            for j in 0..M {
+                *qi += c.w1[j][i] * self.n[j] + c.w4[j][i] * n4[j] + c.w5[j][i] * n5[j];
+            }
+        }
+        (err, std::array::from_fn(|i| dot(&self.form.basis[i], &q)))
     }
 
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
