@@ -154,7 +154,8 @@ fn run(rtol: f64, steps_per_period: Option<f64>) -> (f64, f64) {
 }
 
 /// Halving a fixed step divides the error by about 2^4: stiff order 4 (Krogstad's
-/// four-stage method, tried first, showed 3.2 to 3.4 here, its stiff order 3).
+/// four-stage method, of stiff order 3, gave 3.37 and 4.14 here, with 1.8 times the
+/// error at 24 steps).
 #[test]
 fn the_method_has_order_four_at_fixed_steps() {
     let errors: Vec<f64> = [12.0, 24.0, 48.0]
