@@ -136,7 +136,7 @@ fn main() {
                     max_steps_per_call: 0,
                 };
                 let mut exp = Exponential::new(&split, settings, t0, &y).unwrap();
-                let (est, y1) = exp.trial(&mut sys, h);
+                let (est, y1, [mid, end]) = exp.trial(&mut sys, h);
                 let mut truth =
                     Simulation::from_state(params.clone(), options(1e-12), torques, t0, y).unwrap();
                 truth.advance_to(t0 + h).unwrap();
@@ -146,7 +146,8 @@ fn main() {
                     .sum::<f64>()
                     / N_STATES as f64)
                     .sqrt();
-                line += &format!(" T/{m}: est {est:.2e} true {err:.2e} |");
+                line +=
+                    &format!(" T/{m}: est {est:.1e} mid {mid:.1e} end {end:.1e} true {err:.1e} |");
             }
             println!("{line}");
         }

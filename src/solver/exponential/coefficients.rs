@@ -38,6 +38,12 @@ const B5: PhiCombination = phi(NONE, [0.0, 0.0, 4.0, -8.0]);
 /// weights on the same stages (b2 = b3 = 2 phi_2 - 4 phi_3, b5 = 0): the difference is
 /// h (2 phi_2 - 4 phi_3) (2 n5 - n2 - n3), three inputs at the same mid-step time.
 const ERROR: PhiCombination = phi(NONE, [0.0, 0.0, 2.0, -4.0]);
+/// The dense output at h/2 (order 3 on n1, n4, n5): b1(1/2) = phi_1,2 / 2 - 3 phi_2,2 / 4
+/// + phi_3,2 / 2, b4(1/2) = -phi_2,2 / 4 + phi_3,2 / 2, b5(1/2) = phi_2,2 - phi_3,2.
+const MID1: PhiCombination = phi([0.0, 0.5, -0.75, 0.5], NONE);
+const MID4: PhiCombination = phi([0.0, 0.0, -0.25, 0.5], NONE);
+const MID5: PhiCombination = phi([0.0, 0.0, 1.0, -1.0], NONE);
+const PROBE_END: PhiCombination = phi(NONE, [0.0, 0.0, -1.0, 4.0]);
 
 /// Everything a step of size `h` needs, in modal coordinates q (`ModalForm`), readings
 /// r = R~ q and inputs n (`Semilinear`).
@@ -74,6 +80,16 @@ pub struct Coefficients<const N: usize, const K: usize, const M: usize> {
     /// The squared error norm of d = 2 n5 - n2 - n3: d^T G d, G the Gram matrix of the
     /// scaled error columns S^-1 V h (2 phi_2 - 4 phi_3)(Z) D~ / sqrt(N).
     pub gram: [[f64; M]; M],
+    /// Diagnostics (`Exponential::trial`): the mid-step dense output's readings from n1,
+    /// n4, n5, and Gram matrices for candidate estimates.
+    #[allow(clippy::type_complexity)]
+    pub probe: (
+        [[f64; K]; M],
+        [[f64; K]; M],
+        [[f64; K]; M],
+        [[f64; M]; M],
+        [[f64; M]; M],
+    ),
 }
 
 impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
@@ -143,18 +159,25 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
         }
         let (w1, w4, w5) = (weighted(&B1), weighted(&B4), weighted(&B5));
         // The error's columns in the physical states, scaled.
-        let error = weighted(&ERROR);
-        let scaled: Vec<[f64; N]> = error
-            .iter()
-            .map(|e| {
-                std::array::from_fn(|i| {
-                    inv_tol[i] * form.basis[i].iter().zip(e).map(|(v, x)| v * x).sum::<f64>()
+        let gram_of = |f: &PhiCombination| -> [[f64; M]; M] {
+            let scaled: Vec<[f64; N]> = weighted(f)
+                .iter()
+                .map(|e| {
+                    std::array::from_fn(|i| {
+                        inv_tol[i] * form.basis[i].iter().zip(e).map(|(v, x)| v * x).sum::<f64>()
+                    })
                 })
-            })
-            .collect();
-        let gram = std::array::from_fn(|a| {
-            std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64)
-        });
+                .collect();
+            std::array::from_fn(|a| std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64))
+        };
+        let gram = gram_of(&ERROR);
+        let probe = (
+            read(&weighted(&MID1)),
+            read(&weighted(&MID4)),
+            read(&weighted(&MID5)),
+            gram_of(&B5),
+            gram_of(&PROBE_END),
+        );
         Coefficients {
             h,
             flow_diag,
@@ -177,6 +200,7 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
             w4,
             w5,
             gram,
+            probe,
         }
     }
 }

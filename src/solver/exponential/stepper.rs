@@ -321,7 +321,11 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
 
     /// One step of `h` from the current state, not taken: its scaled error estimate and
     /// the state it would reach (for measuring the estimate against the true error).
-    pub fn trial<S: Semilinear<N, K, M>>(&mut self, sys: &mut S, h: f64) -> (f64, [f64; N]) {
+    pub fn trial<S: Semilinear<N, K, M>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+    ) -> (f64, [f64; N], [f64; 2]) {
         if !self.n_valid {
             sys.inputs(self.t, &self.r, &mut self.n);
             self.n_valid = true;
@@ -329,7 +333,8 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         let index = self.coefficients_for(h);
         let c = &self.kept[index];
         let mut g = [0.0; MAX_EVENTS];
-        let (err, [n4, n5], ..) = attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
+        let (err, [n4, n5], _, n_end) =
+            attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
         let mut q = [0.0; N];
         for (i, qi) in q.iter_mut().enumerate() {
             *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
@@ -337,7 +342,29 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 *qi += c.w1[j][i] * self.n[j] + c.w4[j][i] * n4[j] + c.w5[j][i] * n5[j];
             }
         }
-        (err, std::array::from_fn(|i| dot(&self.form.basis[i], &q)))
+        // Candidates: n(dense output at h/2) - n5, weighted by b5; n_end - n4 by b4.
+        let free_half = super::coefficients::combine(&c.read_half, &self.q);
+        let (m1, m4, m5, g5, g_end) = &c.probe;
+        let a = super::coefficients::combine(m1, &self.n);
+        let b = super::coefficients::combine(m4, &n4);
+        let d = super::coefficients::combine(m5, &n5);
+        let r6: [f64; K] = std::array::from_fn(|k| free_half[k] + a[k] + b[k] + d[k]);
+        let mut n6 = [0.0; M];
+        sys.inputs(self.t + 0.5 * h, &r6, &mut n6);
+        let norm = |gram: &[[f64; M]; M], x: [f64; M]| -> f64 {
+            (0..M)
+                .map(|i| x[i] * dot(&gram[i], &x))
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt()
+        };
+        let mid = norm(g5, std::array::from_fn(|j| n6[j] - n5[j]));
+        let end = norm(g_end, std::array::from_fn(|j| n_end[j] - n4[j]));
+        (
+            err,
+            std::array::from_fn(|i| dot(&self.form.basis[i], &q)),
+            [mid, end],
+        )
     }
 
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
