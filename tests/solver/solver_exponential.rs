@@ -86,8 +86,8 @@ fn the_modal_form_reproduces_the_linear_flow() {
         });
         let exact = l.exp();
         let flow = double_helical_gear::solver::exponential::PhiCombination {
-            half: [0.0; 4],
-            full: [1.0, 0.0, 0.0, 0.0],
+            half: [0.0; 6],
+            full: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         };
         let mut e = DMatrix::<f64>::zeros(N_STATES, N_STATES);
         for (k, b) in form.blocks.iter().enumerate() {

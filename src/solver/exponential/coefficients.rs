@@ -6,10 +6,14 @@
 //! products of size readings x inputs, and the update of the modal state.
 
 use super::modal::ModalForm;
-use super::phi::PhiCombination;
+use super::phi::{PhiCombination, PHIS};
 
+/// A combination of phi_0 ... phi_3 at h/2 and h.
 const fn phi(half: [f64; 4], full: [f64; 4]) -> PhiCombination {
-    PhiCombination { half, full }
+    PhiCombination {
+        half: [half[0], half[1], half[2], half[3], 0.0, 0.0],
+        full: [full[0], full[1], full[2], full[3], 0.0, 0.0],
+    }
 }
 
 const NONE: [f64; 4] = [0.0; 4];
@@ -44,6 +48,15 @@ const MID1: PhiCombination = phi([0.0, 0.5, -0.75, 0.5], NONE);
 const MID4: PhiCombination = phi([0.0, 0.0, -0.25, 0.5], NONE);
 const MID5: PhiCombination = phi([0.0, 0.0, 1.0, -1.0], NONE);
 const PROBE_END: PhiCombination = phi(NONE, [0.0, 0.0, -1.0, 4.0]);
+/// The quadrature's error on an input's fourth-degree term n(t + s) = s^4 n''''/24: the
+/// exact h^5 phi_5(Z) n'''' against the weights' h^5 (b4 + b5/16)/24 n'''' = h^5
+/// (-3/4 phi_2 + 7/2 phi_3)/24 n'''' (Simpson's -1/2880 at Z = 0). Differences of the
+/// inputs at one time cannot see it: the inputs' time variation (the stiffness's
+/// excitation) shows only across times (docs/decisions.md, "A stiff-aware integrator, 2").
+const QUADRATURE: PhiCombination = PhiCombination {
+    half: [0.0; PHIS],
+    full: [0.0, 0.0, 0.75 / 24.0, -3.5 / 24.0, 0.0, 1.0],
+};
 
 /// Everything a step of size `h` needs, in modal coordinates q (`ModalForm`), readings
 /// r = R~ q and inputs n (`Semilinear`).
@@ -80,6 +93,8 @@ pub struct Coefficients<const N: usize, const K: usize, const M: usize> {
     /// The squared error norm of d = 2 n5 - n2 - n3: d^T G d, G the Gram matrix of the
     /// scaled error columns S^-1 V h (2 phi_2 - 4 phi_3)(Z) D~ / sqrt(N).
     pub gram: [[f64; M]; M],
+    /// The same for the quadrature's error, applied to h^4 n'''' (`QUADRATURE`).
+    pub gram_quadrature: [[f64; M]; M],
     /// Diagnostics (`Exponential::trial`): the mid-step dense output's readings from n1,
     /// n4, n5, and Gram matrices for candidate estimates.
     #[allow(clippy::type_complexity)]
@@ -104,14 +119,14 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
     ) -> Self {
         // phi_0..phi_3 of each block at h/2 and h, computed once: every coefficient is a
         // combination of them.
-        let half: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(0.5, h)).collect();
-        let full: Vec<[[f64; 4]; 4]> = form.blocks.iter().map(|b| b.phis(1.0, h)).collect();
+        let half: Vec<[[f64; 4]; PHIS]> = form.blocks.iter().map(|b| b.phis(0.5, h)).collect();
+        let full: Vec<[[f64; 4]; PHIS]> = form.blocks.iter().map(|b| b.phis(1.0, h)).collect();
         let blocks = |f: &PhiCombination| -> Vec<[f64; 4]> {
             half.iter()
                 .zip(&full)
                 .map(|(ph, pf)| {
                     std::array::from_fn(|e| {
-                        (0..4)
+                        (0..PHIS)
                             .map(|k| f.half[k] * ph[k][e] + f.full[k] * pf[k][e])
                             .sum()
                     })
@@ -171,6 +186,7 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
             std::array::from_fn(|a| std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64))
         };
         let gram = gram_of(&ERROR);
+        let gram_quadrature = gram_of(&QUADRATURE);
         let probe = (
             read(&weighted(&MID1)),
             read(&weighted(&MID4)),
@@ -200,6 +216,7 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
             w4,
             w5,
             gram,
+            gram_quadrature,
             probe,
         }
     }

@@ -6,7 +6,7 @@
 //! (0; x)). In these coordinates the flow of L, and every phi function of it, is a 2 x 2
 //! product per block.
 
-use super::phi::{phis, PhiCombination, C64, INV_FACTORIAL};
+use super::phi::{phis, PhiCombination, C64, INV_FACTORIAL, PHIS};
 use nalgebra::{Complex, DMatrix};
 
 /// A 2 x 2 block of B.
@@ -31,8 +31,8 @@ impl Block {
         }
     }
 
-    /// phi_0(c h B) ... phi_3(c h B), each a 2 x 2 matrix, row-major.
-    pub fn phis(&self, c: f64, h: f64) -> [[f64; 4]; 4] {
+    /// phi_0(c h B) ... phi_5(c h B), each a 2 x 2 matrix, row-major.
+    pub fn phis(&self, c: f64, h: f64) -> [[f64; 4]; PHIS] {
         match *self {
             Block::Oscillating { re, im } => {
                 phis(C64::new(c * h * re, c * h * im)).map(|v| [v.re, v.im, -v.im, v.re])

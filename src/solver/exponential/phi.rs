@@ -38,14 +38,26 @@ impl C64 {
 /// cancels there); above it the recursion loses at most a few bits per order.
 const SERIES_BELOW: f64 = 0.5;
 
-/// 1/k! for k = 0..4.
-pub const INV_FACTORIAL: [f64; 5] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
+/// The phi functions computed: phi_0 ... phi_5 (phi_4 and phi_5 for the estimate of
+/// the quadrature's error, `coefficients.rs`).
+pub const PHIS: usize = 6;
 
-/// phi_0(z) ... phi_3(z).
-pub fn phis(z: C64) -> [C64; 4] {
+/// 1/k! for k = 0..6.
+pub const INV_FACTORIAL: [f64; 7] = [
+    1.0,
+    1.0,
+    0.5,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+];
+
+/// phi_0(z) ... phi_5(z).
+pub fn phis(z: C64) -> [C64; PHIS] {
     if z.abs() < SERIES_BELOW {
         // phi_k(z) = sum_j z^j / (j + k)!: 20 terms reach round-off at |z| = 0.5.
-        let mut out = [C64::new(0.0, 0.0); 4];
+        let mut out = [C64::new(0.0, 0.0); PHIS];
         for (k, o) in out.iter_mut().enumerate() {
             let mut term = C64::new(INV_FACTORIAL[k], 0.0);
             let mut sum = term;
@@ -60,8 +72,8 @@ pub fn phis(z: C64) -> [C64; 4] {
     }
     let (s, c) = math::sin_cos(z.im);
     let e = math::exp(z.re);
-    let mut out = [C64::new(e * c, e * s); 4];
-    for k in 0..3 {
+    let mut out = [C64::new(e * c, e * s); PHIS];
+    for k in 0..PHIS - 1 {
         let shifted = C64::new(out[k].re - INV_FACTORIAL[k], out[k].im);
         out[k + 1] = shifted.div(z);
     }
@@ -72,8 +84,8 @@ pub fn phis(z: C64) -> [C64; 4] {
 /// the weights of phi_0 ... phi_3 at half the step and at the whole step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhiCombination {
-    pub half: [f64; 4],
-    pub full: [f64; 4],
+    pub half: [f64; PHIS],
+    pub full: [f64; PHIS],
 }
 
 impl PhiCombination {
@@ -81,7 +93,7 @@ impl PhiCombination {
     pub fn at(&self, z: C64) -> C64 {
         let (ph, pf) = (phis(C64::new(0.5 * z.re, 0.5 * z.im)), phis(z));
         let mut sum = C64::new(0.0, 0.0);
-        for k in 0..4 {
+        for k in 0..PHIS {
             sum.re += self.half[k] * ph[k].re + self.full[k] * pf[k].re;
             sum.im += self.half[k] * ph[k].im + self.full[k] * pf[k].im;
         }
@@ -92,7 +104,7 @@ impl PhiCombination {
     /// I/k! + cN/(k+1)!): (diagonal, upper entry).
     pub fn at_rigid(&self, h: f64) -> (f64, f64) {
         let (mut diagonal, mut upper) = (0.0, 0.0);
-        for k in 0..4 {
+        for k in 0..PHIS {
             diagonal += (self.half[k] + self.full[k]) * INV_FACTORIAL[k];
             upper += (0.5 * self.half[k] + self.full[k]) * h * INV_FACTORIAL[k + 1];
         }
@@ -116,13 +128,13 @@ mod tests {
             let b = {
                 let (s, c) = math::sin_cos(z.im);
                 let e = math::exp(z.re);
-                let mut out = [C64::new(e * c, e * s); 4];
-                for k in 0..3 {
+                let mut out = [C64::new(e * c, e * s); PHIS];
+                for k in 0..PHIS - 1 {
                     out[k + 1] = C64::new(out[k].re - INV_FACTORIAL[k], out[k].im).div(z);
                 }
                 out
             };
-            for k in 0..4 {
+            for k in 0..PHIS {
                 let err = C64::new(a[k].re - b[k].re, a[k].im - b[k].im).abs();
                 assert!(err < 1e-13 * (1.0 + a[k].abs()), "phi_{k}({z:?}): {err:e}");
             }

@@ -120,6 +120,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         self.r = std::array::from_fn(|k| dot(&self.reading[k], &self.q));
         self.t = t;
         sys.inputs(t, &self.r, &mut self.n);
+        self.remember();
         self.stats.input_evals += 1;
         out
     }
@@ -157,6 +158,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         let y = self.state();
         if let Some(redefined) = sys.switch(self.t, &y, &events) {
             sys.inputs(self.t, &self.r, &mut self.n);
+            // The inputs jump at a switch: their history starts again.
+            self.history_len = 0;
+            self.remember();
             let mut fresh = [0.0; MAX_EVENTS];
             sys.events(self.t, &self.r, &mut fresh[..e]);
             let mut signs = new_signs;

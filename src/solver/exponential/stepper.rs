@@ -69,6 +69,11 @@ pub struct Exponential<const N: usize, const K: usize, const M: usize> {
     pub(super) fastest: f64,
     /// R, the readings of the physical states.
     pub(super) physical: [[f64; N]; K],
+    /// The last accepted times and inputs there, oldest first, up to the current one
+    /// (`history_len` valid): the inputs' fourth derivative along time, for the estimate
+    /// of the quadrature's error (`quadrature_error`). Cleared at a switch.
+    pub(super) history: [(f64, [f64; M]); 4],
+    pub(super) history_len: usize,
 }
 
 impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
@@ -132,6 +137,8 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             aim: None,
             fastest,
             physical: split.readings,
+            history: [(0.0, [0.0; M]); 4],
+            history_len: 0,
         })
     }
 
@@ -207,6 +214,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             sys.inputs(self.t, &self.r, &mut self.n);
             self.stats.input_evals += 1;
             self.n_valid = true;
+            self.remember();
         }
         if self.h == 0.0 {
             // A first step of a thousandth of the span, at most 1 us: the controller
@@ -252,6 +260,10 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             let (err, stages, r_end, n_end) =
                 attempt(c, sys, self.t, &self.q, &self.n, &mut g_new[..S::N_EVENTS]);
             self.stats.input_evals += 5;
+            let err = match self.quadrature_error(c, self.t + h, &n_end) {
+                Some(q) => (err * err + q * q).sqrt(),
+                None => err,
+            };
             if !(err.is_finite()) {
                 self.stats.rejected += 1;
                 self.h = h * 0.2;
@@ -308,6 +320,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             self.r = r_end;
             self.n = n_end;
             self.t = t_new;
+            self.remember();
             if S::N_EVENTS > 0 {
                 self.fire(sys, crossed, &g_new);
             }
@@ -319,56 +332,8 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         Ok(())
     }
 
-    /// One step of `h` from the current state, not taken: its scaled error estimate and
-    /// the state it would reach (for measuring the estimate against the true error).
-    pub fn trial<S: Semilinear<N, K, M>>(
-        &mut self,
-        sys: &mut S,
-        h: f64,
-    ) -> (f64, [f64; N], [f64; 2]) {
-        if !self.n_valid {
-            sys.inputs(self.t, &self.r, &mut self.n);
-            self.n_valid = true;
-        }
-        let index = self.coefficients_for(h);
-        let c = &self.kept[index];
-        let mut g = [0.0; MAX_EVENTS];
-        let (err, [n4, n5], _, n_end) =
-            attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
-        let mut q = [0.0; N];
-        for (i, qi) in q.iter_mut().enumerate() {
-            *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
-            for j in 0..M {
-                *qi += c.w1[j][i] * self.n[j] + c.w4[j][i] * n4[j] + c.w5[j][i] * n5[j];
-            }
-        }
-        // Candidates: n(dense output at h/2) - n5, weighted by b5; n_end - n4 by b4.
-        let free_half = super::coefficients::combine(&c.read_half, &self.q);
-        let (m1, m4, m5, g5, g_end) = &c.probe;
-        let a = super::coefficients::combine(m1, &self.n);
-        let b = super::coefficients::combine(m4, &n4);
-        let d = super::coefficients::combine(m5, &n5);
-        let r6: [f64; K] = std::array::from_fn(|k| free_half[k] + a[k] + b[k] + d[k]);
-        let mut n6 = [0.0; M];
-        sys.inputs(self.t + 0.5 * h, &r6, &mut n6);
-        let norm = |gram: &[[f64; M]; M], x: [f64; M]| -> f64 {
-            (0..M)
-                .map(|i| x[i] * dot(&gram[i], &x))
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt()
-        };
-        let mid = norm(g5, std::array::from_fn(|j| n6[j] - n5[j]));
-        let end = norm(g_end, std::array::from_fn(|j| n_end[j] - n4[j]));
-        (
-            err,
-            std::array::from_fn(|i| dot(&self.form.basis[i], &q)),
-            [mid, end],
-        )
-    }
-
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
-    fn coefficients_for(&mut self, h: f64) -> usize {
+    pub(super) fn coefficients_for(&mut self, h: f64) -> usize {
         if let Some(i) = self.kept.iter().position(|c| c.h == h) {
             return i;
         }

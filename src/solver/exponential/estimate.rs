@@ -1,0 +1,108 @@
+//! The exponential method's error estimate beyond its embedded solution, and trial steps
+//! for measuring the estimate (docs/decisions.md, "A stiff-aware integrator, 2").
+
+use super::attempt::attempt;
+use super::coefficients::{combine, dot, Coefficients};
+use super::stepper::Exponential;
+use super::Semilinear;
+use crate::solver::MAX_EVENTS;
+
+impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
+    /// One step of `h` from the current state, not taken: its scaled error estimate and
+    /// the state it would reach (for measuring the estimate against the true error).
+    pub fn trial<S: Semilinear<N, K, M>>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+    ) -> (f64, [f64; N], [f64; 2]) {
+        if !self.n_valid {
+            sys.inputs(self.t, &self.r, &mut self.n);
+            self.n_valid = true;
+        }
+        let index = self.coefficients_for(h);
+        let c = &self.kept[index];
+        let mut g = [0.0; MAX_EVENTS];
+        let (err, [n4, n5], _, n_end) =
+            attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
+        let mut q = [0.0; N];
+        for (i, qi) in q.iter_mut().enumerate() {
+            *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
+            for j in 0..M {
+                *qi += c.w1[j][i] * self.n[j] + c.w4[j][i] * n4[j] + c.w5[j][i] * n5[j];
+            }
+        }
+        // Candidates: n(dense output at h/2) - n5, weighted by b5; n_end - n4 by b4.
+        let free_half = combine(&c.read_half, &self.q);
+        let (m1, m4, m5, g5, g_end) = &c.probe;
+        let a = combine(m1, &self.n);
+        let b = combine(m4, &n4);
+        let d = combine(m5, &n5);
+        let r6: [f64; K] = std::array::from_fn(|k| free_half[k] + a[k] + b[k] + d[k]);
+        let mut n6 = [0.0; M];
+        sys.inputs(self.t + 0.5 * h, &r6, &mut n6);
+        let norm = |gram: &[[f64; M]; M], x: [f64; M]| -> f64 {
+            (0..M)
+                .map(|i| x[i] * dot(&gram[i], &x))
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt()
+        };
+        let mid = norm(g5, std::array::from_fn(|j| n6[j] - n5[j]));
+        let end = norm(g_end, std::array::from_fn(|j| n_end[j] - n4[j]));
+        (
+            err,
+            std::array::from_fn(|i| dot(&self.form.basis[i], &q)),
+            [mid, end],
+        )
+    }
+
+    /// The scaled error of the quadrature of the inputs' time variation over a step to
+    /// `t_new` (inputs `n_new` there): h^5 E(Z) D n'''' (`QUADRATURE` in
+    /// `coefficients.rs`), n'''' from the fourth divided difference over the last four
+    /// accepted times and the step's end. None until four are remembered.
+    pub(super) fn quadrature_error(
+        &self,
+        c: &Coefficients<N, K, M>,
+        t_new: f64,
+        n_new: &[f64; M],
+    ) -> Option<f64> {
+        if self.history_len < 4 {
+            return None;
+        }
+        let mut x = [0.0; 5];
+        let mut f = [[0.0; M]; 5];
+        for (i, (t, n)) in self.history.iter().enumerate() {
+            x[i] = *t;
+            f[i] = *n;
+        }
+        x[4] = t_new;
+        f[4] = *n_new;
+        for level in 1..5 {
+            for i in (level..5).rev() {
+                let dx = x[i] - x[i - level];
+                if dx.is_nan() || dx <= 0.0 {
+                    return None;
+                }
+                let (lower, upper) = f.split_at_mut(i);
+                for (a, b) in upper[0].iter_mut().zip(&lower[i - 1]) {
+                    *a = (*a - b) / dx;
+                }
+            }
+        }
+        let h = t_new - x[3];
+        let h4 = 24.0 * h * h * h * h;
+        let d: [f64; M] = std::array::from_fn(|j| h4 * f[4][j]);
+        let e2: f64 = (0..M).map(|a| d[a] * dot(&c.gram_quadrature[a], &d)).sum();
+        Some(e2.max(0.0).sqrt())
+    }
+
+    /// Adds the current time and inputs to the history.
+    pub(super) fn remember(&mut self) {
+        if self.history_len == 4 {
+            self.history.rotate_left(1);
+            self.history_len = 3;
+        }
+        self.history[self.history_len] = (self.t, self.n);
+        self.history_len += 1;
+    }
+}
