@@ -106,3 +106,60 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         self.history_len += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{GearModel, Params, TorqueRamp, Torques};
+    use crate::solver::exponential::Exponential;
+    use crate::solver::Settings;
+
+    /// For inputs that are a polynomial of degree 4 in time, the divided difference over
+    /// unequal times gives their fourth derivative exactly: the quadrature's error equals
+    /// the Gram norm of 24 h^4 a, a the leading coefficients.
+    #[test]
+    fn the_quadrature_error_reads_the_fourth_derivative_over_unequal_times() {
+        let model = GearModel::new(Params::default()).unwrap();
+        let torques = Torques::default();
+        let y0 = model.initial_state(torques).unwrap();
+        let (split, _) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
+        let settings = Settings {
+            rtol: 1e-6,
+            scale: model.error_scales(torques),
+            h_max: 0.0,
+            h_min: 0.0,
+            max_steps_per_call: 0,
+        };
+        let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
+        let lead = [3.0e19, -1.1e19, 0.0, 0.0, 0.0];
+        let n = |t: f64| -> [f64; 5] {
+            std::array::from_fn(|j| lead[j] * t.powi(4) + 7.0e3 * t * t - 2.0 * t + 5.0)
+        };
+        let times = [0.0, 1.1e-5, 2.9e-5, 4.0e-5];
+        for &t in &times {
+            exp.t = t;
+            exp.n = n(t);
+            exp.remember();
+        }
+        let h = 1.6e-5;
+        let index = exp.coefficients_for(h);
+        let c = exp.kept[index].clone();
+        let got = exp
+            .quadrature_error(&c, times[3] + h, &n(times[3] + h))
+            .unwrap();
+        let d: [f64; 5] = std::array::from_fn(|j| 24.0 * h.powi(4) * lead[j]);
+        let expected = (0..5)
+            .map(|a| d[a] * (0..5).map(|b| c.gram_quadrature[a][b] * d[b]).sum::<f64>())
+            .sum::<f64>()
+            .sqrt();
+        assert!(expected > 1e-3, "a test that can fail: {expected:e}");
+        assert!(
+            (got / expected - 1.0).abs() < 1e-6,
+            "quadrature error {got:e} against {expected:e}"
+        );
+        // Fewer than four remembered times: no estimate.
+        exp.history_len = 3;
+        assert!(exp
+            .quadrature_error(&c, times[3] + h, &n(times[3] + h))
+            .is_none());
+    }
+}
