@@ -91,18 +91,7 @@ impl<const N: usize> Integrator<N> {
         defer_after: f64,
         on_event: &mut dyn FnMut(&Event, &[f64; N]),
     ) -> Result<(), SolverError> {
-        if !(t_end.is_finite() && t_end >= self.t) {
-            return Err(SolverError::BadTime { t: self.t, t_end });
-        }
-        if S::N_EVENTS > MAX_EVENTS {
-            return Err(SolverError::Settings {
-                field: "N_EVENTS",
-                message: format!(
-                    "the system has {} events, at most {MAX_EVENTS}",
-                    S::N_EVENTS
-                ),
-            });
-        }
+        super::check_call(self.t, t_end, S::N_EVENTS)?;
         if t_end == self.t {
             return Ok(());
         }

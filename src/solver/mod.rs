@@ -91,6 +91,22 @@ pub const MAX_SWITCHES_PER_INSTANT: u32 = 8;
 
 pub const MAX_EVENTS: usize = 16;
 
+/// The checks at the start of every call of both methods: a finite end not before the
+/// current time `t`, and at most `MAX_EVENTS` event functions.
+#[inline(always)]
+pub(crate) fn check_call(t: f64, t_end: f64, n_events: usize) -> Result<(), SolverError> {
+    if !(t_end.is_finite() && t_end >= t) {
+        return Err(SolverError::BadTime { t, t_end });
+    }
+    if n_events > MAX_EVENTS {
+        return Err(SolverError::Settings {
+            field: "N_EVENTS",
+            message: format!("the system has {n_events} events, at most {MAX_EVENTS}"),
+        });
+    }
+    Ok(())
+}
+
 /// How the integrator controls its error and how far it may go.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings<const N: usize> {

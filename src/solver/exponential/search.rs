@@ -7,6 +7,7 @@ use super::coefficients::dot;
 use super::stepper::{Exponential, SUBSTEP};
 use super::Semilinear;
 use crate::solver::events::locate;
+use crate::solver::integrator::sign_bits;
 use crate::solver::{Event, MAX_EVENTS};
 
 impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
@@ -187,13 +188,4 @@ fn rk4<S: Semilinear<N, K, M>, const N: usize, const K: usize, const M: usize>(
     sys.rhs(t + 0.5 * h, &stage(&k2, 0.5), &mut k3);
     sys.rhs(t + h, &stage(&k3, 1.0), &mut k4);
     std::array::from_fn(|i| y[i] + h / 6.0 * (f[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
-}
-
-/// Bit i set where g_i > 0.
-#[inline(always)]
-pub(super) fn sign_bits(g: &[f64]) -> u32 {
-    g.iter().enumerate().fold(
-        0,
-        |bits, (i, &v)| if v > 0.0 { bits | 1 << i } else { bits },
-    )
 }

@@ -6,9 +6,9 @@ use super::attempt::attempt;
 use super::coefficients::{dot, Coefficients};
 use super::ladder::{rough_exp2, rough_log2, rung_below};
 use super::modal::ModalForm;
-use super::search::sign_bits;
 use super::{Semilinear, Splitting};
-use crate::solver::{Settings, SolverError, MAX_EVENTS};
+use crate::solver::integrator::sign_bits;
+use crate::solver::{check_call, Settings, SolverError, MAX_EVENTS};
 
 /// Coefficient sets kept: the ladder's last used rungs and the last exact final steps.
 const KEPT: usize = 24;
@@ -197,15 +197,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         sys: &mut S,
         t_end: f64,
     ) -> Result<(), SolverError> {
-        if !(t_end.is_finite() && t_end >= self.t) {
-            return Err(SolverError::BadTime { t: self.t, t_end });
-        }
-        if S::N_EVENTS > MAX_EVENTS {
-            return Err(SolverError::Settings {
-                field: "N_EVENTS",
-                message: format!("{} events, at most {MAX_EVENTS}", S::N_EVENTS),
-            });
-        }
+        check_call(self.t, t_end, S::N_EVENTS)?;
         if self.signs.is_none() {
             sys.events(self.t, &self.r, &mut self.g[..S::N_EVENTS]);
             self.signs = Some(sign_bits(&self.g[..S::N_EVENTS]));
