@@ -238,6 +238,23 @@ impl GearModel {
             let (delta, rate) = self.deflections(t, y);
             (delta, rate, [1.0; 2])
         };
+        self.switching_from(modes, delta, kelvin_voigt, g);
+        rate
+    }
+
+    /// The switching functions in `modes` from the deflections and, for `noTension`, the
+    /// Kelvin-Voigt forces (the exponential method's readings give them too,
+    /// `split.rs`).
+    #[inline(always)]
+    pub(super) fn switching_from(
+        &self,
+        modes: ContactModes,
+        delta: [f64; 2],
+        kelvin_voigt: [f64; 2],
+        g: &mut [f64],
+    ) {
+        let c = &self.coeffs;
+        let no_tension = c.contact_law == ContactLaw::NoTension;
         for i in 0..2 {
             let base = SWITCHES_PER_HELIX * i;
             g[base + SWITCH_DRIVE] = delta[i] - c.b_n;
@@ -248,7 +265,51 @@ impl GearModel {
                 1.0
             };
         }
-        rate
+    }
+
+    /// The modes after the contact switches among `events` (indices below `N_SWITCHES`;
+    /// others ignored) at time `t`, state `y`: each helix's `next_mode`, the changes
+    /// appended to `changes`. Returns None when no mode changed, else the mask of the
+    /// redefined functions (the push function of each helix that changed).
+    pub(super) fn switched_modes(
+        &self,
+        modes: &mut ContactModes,
+        changes: &mut Vec<super::ModeChange>,
+        t: f64,
+        y: &[f64; N_STATES],
+        events: &[crate::solver::Event],
+    ) -> Option<u32> {
+        let mut changed = None;
+        for (i, mode) in modes.iter_mut().enumerate() {
+            let (mut crossed, mut rising) = (0u32, 0u32);
+            let helix = |e: &&crate::solver::Event| {
+                e.index < N_SWITCHES && e.index / SWITCHES_PER_HELIX == i
+            };
+            for e in events.iter().filter(helix) {
+                let k = e.index % SWITCHES_PER_HELIX;
+                crossed |= 1 << k;
+                if e.rising {
+                    rising |= 1 << k;
+                }
+            }
+            if crossed == 0 {
+                continue;
+            }
+            let from = *mode;
+            let to = self.next_mode(i, from, crossed, rising, t, y);
+            if to != from {
+                *mode = to;
+                changes.push(super::ModeChange {
+                    time: t,
+                    helix: i,
+                    from,
+                    to,
+                });
+                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
+                changed = Some(changed.unwrap_or(0) | push);
+            }
+        }
+        changed
     }
 
     /// The mode of helix `i` after its switching functions `crossed` (bit k: function k

@@ -6,12 +6,11 @@
 //! R: each helix's deflection without the transmission error, its rate, and the
 //! pinion half's angle and speed (the mesh phase under `meshPhase = angle`).
 
-use super::mesh::{N_SWITCHES, SWITCHES_PER_HELIX, SWITCH_BACK, SWITCH_DRIVE, SWITCH_PUSH};
+use super::mesh::N_SWITCHES;
 use super::modes::Branches;
 use super::trig;
 use super::{
-    ContactLaw, ContactMode, ContactModes, GearModel, ModeChange, TorqueRamp, N_DOF, N_STATES,
-    PINION, ROTATION,
+    ContactMode, ContactModes, GearModel, ModeChange, TorqueRamp, N_DOF, N_STATES, PINION, ROTATION,
 };
 use crate::pair::Pair;
 use crate::solver::exponential::{Semilinear, Splitting};
@@ -166,24 +165,6 @@ impl MeshInputs<'_> {
     pub fn modes(&self) -> ContactModes {
         self.modes
     }
-
-    /// The switching functions from the deflections and the Kelvin-Voigt forces.
-    #[inline(always)]
-    fn switching(&self, delta: Pair, kelvin_voigt: Pair, g: &mut [f64]) {
-        let c = &self.model.coeffs;
-        let (delta, kelvin_voigt) = (delta.to_array(), kelvin_voigt.to_array());
-        let no_tension = c.contact_law == ContactLaw::NoTension;
-        for i in 0..2 {
-            let base = SWITCHES_PER_HELIX * i;
-            g[base + SWITCH_DRIVE] = delta[i] - c.b_n;
-            g[base + SWITCH_BACK] = delta[i] + c.b_n;
-            g[base + SWITCH_PUSH] = if no_tension && self.modes[i] != ContactMode::Separated {
-                kelvin_voigt[i]
-            } else {
-                1.0
-            };
-        }
-    }
 }
 
 impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
@@ -197,7 +178,8 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
     /// `GearModel::switching_functions` from the readings.
     fn events(&self, t: f64, r: &[f64; N_READINGS], g: &mut [f64]) {
         let (delta, _, kelvin_voigt, _) = self.mesh_at(t, r);
-        self.switching(delta, kelvin_voigt, g);
+        self.model
+            .switching_from(self.modes, delta.to_array(), kelvin_voigt.to_array(), g);
     }
 
     /// One evaluation of the mesh for both.
@@ -210,7 +192,8 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
         g: &mut [f64],
     ) {
         let (delta, _, kelvin_voigt, rest) = self.mesh_at(t, r);
-        self.switching(delta, kelvin_voigt, g);
+        self.model
+            .switching_from(self.modes, delta.to_array(), kelvin_voigt.to_array(), g);
         let [r0, r1] = rest.to_array();
         let torques = self.inputs.at(t);
         *n = [r0, r1, torques.motor, torques.load, 1.0];
@@ -218,34 +201,9 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
 
     /// `GearSystem::switch`: each helix's next mode after its crossed functions.
     fn switch(&mut self, t: f64, y: &[f64; N_STATES], events: &[Event]) -> Option<u32> {
-        let mut changed = None;
-        for i in 0..2 {
-            let (mut crossed, mut rising) = (0u32, 0u32);
-            for e in events.iter().filter(|e| e.index / SWITCHES_PER_HELIX == i) {
-                let k = e.index % SWITCHES_PER_HELIX;
-                crossed |= 1 << k;
-                if e.rising {
-                    rising |= 1 << k;
-                }
-            }
-            if crossed == 0 {
-                continue;
-            }
-            let from = self.modes[i];
-            let to = self.model.next_mode(i, from, crossed, rising, t, y);
-            if to != from {
-                self.modes[i] = to;
-                self.changes.push(ModeChange {
-                    time: t,
-                    helix: i,
-                    from,
-                    to,
-                });
-                // The contact force of `noTension` is redefined with the mode.
-                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
-                changed = Some(changed.unwrap_or(0) | push);
-            }
-        }
+        let changed = self
+            .model
+            .switched_modes(&mut self.modes, &mut self.changes, t, y, events);
         if changed.is_some() {
             self.branches = self.model.branches(self.modes);
         }

@@ -268,36 +268,15 @@ impl<const E: usize, const F: bool> OdeSystem<N_STATES> for GearSystem<'_, E, F>
                 changed = Some(0);
             }
         }
-        for i in 0..2 {
-            let (mut crossed, mut rising) = (0u32, 0u32);
-            let helix = |e: &&Event| e.index < N_SWITCHES && e.index / SWITCHES_PER_HELIX == i;
-            for e in events.iter().filter(helix) {
-                let k = e.index % SWITCHES_PER_HELIX;
-                crossed |= 1 << k;
-                if e.rising {
-                    rising |= 1 << k;
-                }
-            }
-            if crossed == 0 {
-                continue;
-            }
-            let from = self.modes[i];
-            let to = self.model.next_mode(i, from, crossed, rising, t, y);
-            if to != from {
-                self.modes[i] = to;
-                self.branches = Branches {
-                    spur: self.branches.spur,
-                    ..self.model.branches(self.modes)
-                };
-                self.changes.push(ModeChange {
-                    time: t,
-                    helix: i,
-                    from,
-                    to,
-                });
-                let push = 1 << (SWITCHES_PER_HELIX * i + SWITCH_PUSH);
-                changed = Some(changed.unwrap_or(0) | push);
-            }
+        if let Some(push) =
+            self.model
+                .switched_modes(&mut self.modes, &mut self.changes, t, y, events)
+        {
+            self.branches = Branches {
+                spur: self.branches.spur,
+                ..self.model.branches(self.modes)
+            };
+            changed = Some(changed.unwrap_or(0) | push);
         }
         changed
     }
