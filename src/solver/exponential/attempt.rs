@@ -2,7 +2,7 @@
 //! method"): the five stages on the readings, the embedded error, the end's readings and
 //! inputs.
 
-use super::coefficients::{combine, dot, Coefficients};
+use super::coefficients::{combine, gram_norm, Coefficients};
 use super::Semilinear;
 
 /// One step from (t, q) with readings r and inputs n there: the scaled error, the
@@ -45,6 +45,5 @@ pub(super) fn attempt<S: Semilinear<N, K, M>, const N: usize, const K: usize, co
     let mut n_end = [0.0; M];
     sys.inputs_and_events(t + h, &r_end, &mut n_end, g_end);
     let d: [f64; M] = std::array::from_fn(|j| 2.0 * n5[j] - n23[j]);
-    let err2: f64 = (0..M).map(|a| d[a] * dot(&c.gram[a], &d)).sum();
-    (err2.max(0.0).sqrt(), [n4, n5], r_end, n_end)
+    (gram_norm(&c.gram, &d), [n4, n5], r_end, n_end)
 }

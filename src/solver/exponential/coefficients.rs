@@ -95,16 +95,103 @@ pub struct Coefficients<const N: usize, const K: usize, const M: usize> {
     pub gram: [[f64; M]; M],
     /// The same for the quadrature's error, applied to h^4 n'''' (`QUADRATURE`).
     pub gram_quadrature: [[f64; M]; M],
-    /// Diagnostics (`Exponential::trial`): the mid-step dense output's readings from n1,
-    /// n4, n5, and Gram matrices for candidate estimates.
-    #[allow(clippy::type_complexity)]
-    pub probe: (
-        [[f64; K]; M],
-        [[f64; K]; M],
-        [[f64; K]; M],
-        [[f64; M]; M],
-        [[f64; M]; M],
-    ),
+}
+
+/// What every coefficient of a step size `h` is made from: phi_0..phi_5 of each block at
+/// h/2 and h, computed once, and the products of their combinations with the readings,
+/// the directions and the error scales.
+struct Builder<'a, const N: usize, const K: usize, const M: usize> {
+    form: &'a ModalForm<N>,
+    reading: &'a [[f64; N]; K],
+    direction: &'a [[f64; N]; M],
+    inv_tol: &'a [f64; N],
+    h: f64,
+    half: Vec<[[f64; 4]; PHIS]>,
+    full: Vec<[[f64; 4]; PHIS]>,
+}
+
+impl<'a, const N: usize, const K: usize, const M: usize> Builder<'a, N, K, M> {
+    fn new(
+        form: &'a ModalForm<N>,
+        reading: &'a [[f64; N]; K],
+        direction: &'a [[f64; N]; M],
+        inv_tol: &'a [f64; N],
+        h: f64,
+    ) -> Self {
+        Builder {
+            form,
+            reading,
+            direction,
+            inv_tol,
+            h,
+            half: form.blocks.iter().map(|b| b.phis(0.5, h)).collect(),
+            full: form.blocks.iter().map(|b| b.phis(1.0, h)).collect(),
+        }
+    }
+
+    /// f(hB) of each block.
+    fn blocks(&self, f: &PhiCombination) -> Vec<[f64; 4]> {
+        self.half
+            .iter()
+            .zip(&self.full)
+            .map(|(ph, pf)| {
+                std::array::from_fn(|e| {
+                    (0..PHIS)
+                        .map(|k| f.half[k] * ph[k][e] + f.full[k] * pf[k][e])
+                        .sum()
+                })
+            })
+            .collect()
+    }
+
+    /// f(hB) times each direction, times h.
+    fn weighted(&self, f: &PhiCombination) -> [[f64; N]; M] {
+        let (m, h) = (self.blocks(f), self.h);
+        std::array::from_fn(|j| {
+            let d = &self.direction[j];
+            let mut out = [0.0; N];
+            for (k, b) in m.iter().enumerate() {
+                let (x0, x1) = (d[2 * k], d[2 * k + 1]);
+                out[2 * k] = h * (b[0] * x0 + b[1] * x1);
+                out[2 * k + 1] = h * (b[2] * x0 + b[3] * x1);
+            }
+            out
+        })
+    }
+
+    /// The readings of each column of `w`, transposed.
+    fn read(&self, w: &[[f64; N]; M]) -> [[f64; K]; M] {
+        std::array::from_fn(|j| std::array::from_fn(|r| dot(&self.reading[r], &w[j])))
+    }
+
+    /// The readings of the free flow f(hB), transposed.
+    fn read_flow(&self, f: &PhiCombination) -> [[f64; K]; N] {
+        let m = self.blocks(f);
+        let mut out = [[0.0; K]; N];
+        for (r, row) in self.reading.iter().enumerate() {
+            for (k, b) in m.iter().enumerate() {
+                let (x0, x1) = (row[2 * k], row[2 * k + 1]);
+                out[2 * k][r] = x0 * b[0] + x1 * b[2];
+                out[2 * k + 1][r] = x0 * b[1] + x1 * b[3];
+            }
+        }
+        out
+    }
+
+    /// The Gram matrix of the error columns h f(Z) D~ in the physical states, scaled.
+    fn gram_of(&self, f: &PhiCombination) -> [[f64; M]; M] {
+        let scaled: Vec<[f64; N]> = self
+            .weighted(f)
+            .iter()
+            .map(|e| {
+                std::array::from_fn(|i| {
+                    let v = &self.form.basis[i];
+                    self.inv_tol[i] * v.iter().zip(e).map(|(v, x)| v * x).sum::<f64>()
+                })
+            })
+            .collect();
+        std::array::from_fn(|a| std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64))
+    }
 }
 
 impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
@@ -117,109 +204,79 @@ impl<const N: usize, const K: usize, const M: usize> Coefficients<N, K, M> {
         inv_tol: &[f64; N],
         h: f64,
     ) -> Self {
-        // phi_0..phi_3 of each block at h/2 and h, computed once: every coefficient is a
-        // combination of them.
-        let half: Vec<[[f64; 4]; PHIS]> = form.blocks.iter().map(|b| b.phis(0.5, h)).collect();
-        let full: Vec<[[f64; 4]; PHIS]> = form.blocks.iter().map(|b| b.phis(1.0, h)).collect();
-        let blocks = |f: &PhiCombination| -> Vec<[f64; 4]> {
-            half.iter()
-                .zip(&full)
-                .map(|(ph, pf)| {
-                    std::array::from_fn(|e| {
-                        (0..PHIS)
-                            .map(|k| f.half[k] * ph[k][e] + f.full[k] * pf[k][e])
-                            .sum()
-                    })
-                })
-                .collect()
-        };
-        // f(hB) times each direction, times h.
-        let weighted = |f: &PhiCombination| -> [[f64; N]; M] {
-            let m = blocks(f);
-            std::array::from_fn(|j| {
-                let d = &direction[j];
-                let mut out = [0.0; N];
-                for (k, b) in m.iter().enumerate() {
-                    let (x0, x1) = (d[2 * k], d[2 * k + 1]);
-                    out[2 * k] = h * (b[0] * x0 + b[1] * x1);
-                    out[2 * k + 1] = h * (b[2] * x0 + b[3] * x1);
-                }
-                out
-            })
-        };
-        let read = |w: &[[f64; N]; M]| -> [[f64; K]; M] {
-            std::array::from_fn(|j| std::array::from_fn(|r| dot(&reading[r], &w[j])))
-        };
-        let read_flow = |f: &PhiCombination| -> [[f64; K]; N] {
-            let m = blocks(f);
-            let mut out = [[0.0; K]; N];
-            for r in 0..K {
-                let row = &reading[r];
-                for (k, b) in m.iter().enumerate() {
-                    let (x0, x1) = (row[2 * k], row[2 * k + 1]);
-                    out[2 * k][r] = x0 * b[0] + x1 * b[2];
-                    out[2 * k + 1][r] = x0 * b[1] + x1 * b[3];
-                }
-            }
-            out
-        };
-        let flow = blocks(&FLOW);
+        let b = Builder::new(form, reading, direction, inv_tol, h);
+        let flow = b.blocks(&FLOW);
         let mut flow_diag = [0.0; N];
         let mut flow_off = [0.0; N];
-        for (k, b) in flow.iter().enumerate() {
-            flow_diag[2 * k] = b[0];
-            flow_off[2 * k] = b[1];
-            flow_off[2 * k + 1] = b[2];
-            flow_diag[2 * k + 1] = b[3];
+        for (k, m) in flow.iter().enumerate() {
+            flow_diag[2 * k] = m[0];
+            flow_off[2 * k] = m[1];
+            flow_off[2 * k + 1] = m[2];
+            flow_diag[2 * k + 1] = m[3];
         }
-        let (w1, w4, w5) = (weighted(&B1), weighted(&B4), weighted(&B5));
-        // The error's columns in the physical states, scaled.
-        let gram_of = |f: &PhiCombination| -> [[f64; M]; M] {
-            let scaled: Vec<[f64; N]> = weighted(f)
-                .iter()
-                .map(|e| {
-                    std::array::from_fn(|i| {
-                        inv_tol[i] * form.basis[i].iter().zip(e).map(|(v, x)| v * x).sum::<f64>()
-                    })
-                })
-                .collect();
-            std::array::from_fn(|a| std::array::from_fn(|b| dot(&scaled[a], &scaled[b]) / N as f64))
-        };
-        let gram = gram_of(&ERROR);
-        let gram_quadrature = gram_of(&QUADRATURE);
-        let probe = (
-            read(&weighted(&MID1)),
-            read(&weighted(&MID4)),
-            read(&weighted(&MID5)),
-            gram_of(&B5),
-            gram_of(&PROBE_END),
-        );
+        let (w1, w4, w5) = (b.weighted(&B1), b.weighted(&B4), b.weighted(&B5));
         Coefficients {
             h,
             flow_diag,
             flow_off,
-            read_half: read_flow(&FLOW_HALF),
-            read_full: read_flow(&FLOW),
-            q21: read(&weighted(&A21)),
-            q31: read(&weighted(&A31)),
-            q32: read(&weighted(&A32)),
-            q41: read(&weighted(&A41)),
-            q4_23: read(&weighted(&A423)),
-            q51: read(&weighted(&A51)),
-            q5_23: read(&weighted(&A523)),
-            q54: read(&weighted(&A54)),
-            end1: read(&w1),
-            end4: read(&w4),
-            end5: read(&w5),
+            read_half: b.read_flow(&FLOW_HALF),
+            read_full: b.read_flow(&FLOW),
+            q21: b.read(&b.weighted(&A21)),
+            q31: b.read(&b.weighted(&A31)),
+            q32: b.read(&b.weighted(&A32)),
+            q41: b.read(&b.weighted(&A41)),
+            q4_23: b.read(&b.weighted(&A423)),
+            q51: b.read(&b.weighted(&A51)),
+            q5_23: b.read(&b.weighted(&A523)),
+            q54: b.read(&b.weighted(&A54)),
+            end1: b.read(&w1),
+            end4: b.read(&w4),
+            end5: b.read(&w5),
             w_sum: std::array::from_fn(|j| std::array::from_fn(|i| w1[j][i] + w4[j][i] + w5[j][i])),
             w1,
             w4,
             w5,
-            gram,
-            gram_quadrature,
-            probe,
+            gram: b.gram_of(&ERROR),
+            gram_quadrature: b.gram_of(&QUADRATURE),
         }
     }
+}
+
+/// The candidate estimates that `Exponential::trial` measures (docs/decisions.md, "A
+/// stiff-aware integrator, 2"), computed only there: the mid-step dense output's readings
+/// from n1, n4, n5, and the Gram matrices of the weights b5 and b4.
+pub struct Probe<const K: usize, const M: usize> {
+    pub mid1: [[f64; K]; M],
+    pub mid4: [[f64; K]; M],
+    pub mid5: [[f64; K]; M],
+    pub gram_b5: [[f64; M]; M],
+    pub gram_b4: [[f64; M]; M],
+}
+
+impl<const K: usize, const M: usize> Probe<K, M> {
+    pub fn new<const N: usize>(
+        form: &ModalForm<N>,
+        reading: &[[f64; N]; K],
+        direction: &[[f64; N]; M],
+        inv_tol: &[f64; N],
+        h: f64,
+    ) -> Self {
+        let b = Builder::new(form, reading, direction, inv_tol, h);
+        Probe {
+            mid1: b.read(&b.weighted(&MID1)),
+            mid4: b.read(&b.weighted(&MID4)),
+            mid5: b.read(&b.weighted(&MID5)),
+            gram_b5: b.gram_of(&B5),
+            gram_b4: b.gram_of(&PROBE_END),
+        }
+    }
+}
+
+/// sqrt(x^T G x), the scaled norm of an error through its Gram matrix.
+#[inline(always)]
+pub fn gram_norm<const M: usize>(gram: &[[f64; M]; M], x: &[f64; M]) -> f64 {
+    let squared: f64 = (0..M).map(|a| x[a] * dot(&gram[a], x)).sum();
+    squared.max(0.0).sqrt()
 }
 
 #[inline(always)]

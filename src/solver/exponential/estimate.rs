@@ -2,7 +2,7 @@
 //! for measuring the estimate (docs/decisions.md, "A stiff-aware integrator, 2").
 
 use super::attempt::attempt;
-use super::coefficients::{combine, dot, Coefficients};
+use super::coefficients::{combine, dot, gram_norm, Coefficients, Probe};
 use super::stepper::Exponential;
 use super::Semilinear;
 use crate::solver::MAX_EVENTS;
@@ -24,31 +24,20 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         let mut g = [0.0; MAX_EVENTS];
         let (err, [n4, n5], _, n_end) =
             attempt(c, sys, self.t, &self.q, &self.n, &mut g[..S::N_EVENTS]);
-        let mut q = [0.0; N];
-        for (i, qi) in q.iter_mut().enumerate() {
-            *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
-            for j in 0..M {
-                *qi += c.w1[j][i] * self.n[j] + c.w4[j][i] * n4[j] + c.w5[j][i] * n5[j];
-            }
-        }
+        let q = self.updated(c, &n4, &n5, sys.varying_inputs());
         // Candidates: n(dense output at h/2) - n5, weighted by b5; n_end - n4 by b4.
+        let p = Probe::new(&self.form, &self.reading, &self.direction, &self.inv_tol, h);
         let free_half = combine(&c.read_half, &self.q);
-        let (m1, m4, m5, g5, g_end) = &c.probe;
-        let a = combine(m1, &self.n);
-        let b = combine(m4, &n4);
-        let d = combine(m5, &n5);
+        let (a, b, d) = (
+            combine(&p.mid1, &self.n),
+            combine(&p.mid4, &n4),
+            combine(&p.mid5, &n5),
+        );
         let r6: [f64; K] = std::array::from_fn(|k| free_half[k] + a[k] + b[k] + d[k]);
         let mut n6 = [0.0; M];
         sys.inputs(self.t + 0.5 * h, &r6, &mut n6);
-        let norm = |gram: &[[f64; M]; M], x: [f64; M]| -> f64 {
-            (0..M)
-                .map(|i| x[i] * dot(&gram[i], &x))
-                .sum::<f64>()
-                .max(0.0)
-                .sqrt()
-        };
-        let mid = norm(g5, std::array::from_fn(|j| n6[j] - n5[j]));
-        let end = norm(g_end, std::array::from_fn(|j| n_end[j] - n4[j]));
+        let mid = gram_norm(&p.gram_b5, &std::array::from_fn(|j| n6[j] - n5[j]));
+        let end = gram_norm(&p.gram_b4, &std::array::from_fn(|j| n_end[j] - n4[j]));
         (
             err,
             std::array::from_fn(|i| dot(&self.form.basis[i], &q)),
@@ -92,8 +81,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         let h = t_new - x[3];
         let h4 = 24.0 * h * h * h * h;
         let d: [f64; M] = std::array::from_fn(|j| h4 * f[4][j]);
-        let e2: f64 = (0..M).map(|a| d[a] * dot(&c.gram_quadrature[a], &d)).sum();
-        Some(e2.max(0.0).sqrt())
+        Some(gram_norm(&c.gram_quadrature, &d))
     }
 
     /// Adds the current time and inputs to the history.

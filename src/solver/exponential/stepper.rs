@@ -275,24 +275,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 continue;
             }
             let [n4, n5] = stages;
-            let mut q = [0.0; N];
-            for (i, qi) in q.iter_mut().enumerate() {
-                *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
-            }
-            let varying = sys.varying_inputs();
-            for j in 0..M {
-                if j < varying {
-                    let (a, b, d) = (self.n[j], n4[j], n5[j]);
-                    for (i, qi) in q.iter_mut().enumerate() {
-                        *qi += c.w1[j][i] * a + c.w4[j][i] * b + c.w5[j][i] * d;
-                    }
-                } else {
-                    let a = self.n[j];
-                    for (qi, w) in q.iter_mut().zip(&c.w_sum[j]) {
-                        *qi += w * a;
-                    }
-                }
-            }
+            let q = self.updated(c, &n4, &n5, sys.varying_inputs());
             if !q.iter().all(|v| v.is_finite()) {
                 return Err(SolverError::NonFinite { t: self.t });
             }
@@ -322,6 +305,36 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             self.h = h * factor.clamp(0.2, 5.0);
         }
         Ok(())
+    }
+
+    /// The modal state after a step with coefficients `c` and the inputs of its first,
+    /// fourth and fifth stages (the current ones, `n4`, `n5`); inputs `varying`.. are
+    /// constant over the step and take their three weights at once.
+    pub(super) fn updated(
+        &self,
+        c: &Coefficients<N, K, M>,
+        n4: &[f64; M],
+        n5: &[f64; M],
+        varying: usize,
+    ) -> [f64; N] {
+        let mut q = [0.0; N];
+        for (i, qi) in q.iter_mut().enumerate() {
+            *qi = c.flow_diag[i] * self.q[i] + c.flow_off[i] * self.q[i ^ 1];
+        }
+        for j in 0..M {
+            if j < varying {
+                let (a, b, d) = (self.n[j], n4[j], n5[j]);
+                for (i, qi) in q.iter_mut().enumerate() {
+                    *qi += c.w1[j][i] * a + c.w4[j][i] * b + c.w5[j][i] * d;
+                }
+            } else {
+                let a = self.n[j];
+                for (qi, w) in q.iter_mut().zip(&c.w_sum[j]) {
+                    *qi += w * a;
+                }
+            }
+        }
+        q
     }
 
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
