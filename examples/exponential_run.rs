@@ -15,6 +15,7 @@
 //! eight states of a mesh period. `TIME_PHASE=1`: under `meshPhase = time`. `KEEP=1` with
 //! `STEPS`: the tolerance kept, the steps capped at T/m.
 
+use double_helical_gear::model::split::MeshInputs;
 use double_helical_gear::model::{GearModel, Params, TorqueRamp, Torques, N_STATES};
 use double_helical_gear::simulation::{Simulation, SolverOptions};
 use double_helical_gear::solver::exponential::Exponential;
@@ -153,8 +154,6 @@ fn main() {
         }
         return;
     }
-    let modes = model.modes_of(0.0, &y0);
-    let (split, _) = model.semilinear(modes, TorqueRamp::constant(torques));
     let h_max = std::env::var("STEPS")
         .map(|m| period / m.parse::<f64>().unwrap())
         .unwrap_or(0.0);
@@ -164,18 +163,10 @@ fn main() {
         } else {
             rtol
         };
-        let settings = Settings {
-            rtol,
-            h_max,
-            scale: model.error_scales(torques),
-            h_min: 0.0,
-            max_steps_per_call: 0,
-        };
         let mut best = f64::INFINITY;
         let mut result = None;
         for _ in 0..3 {
-            let mut exp = Exponential::new(&split, settings, 0.0, &y0).expect("modal form");
-            let (_, mut sys) = model.semilinear(modes, TorqueRamp::constant(torques));
+            let (mut exp, mut sys) = exponential_on(&model, torques, &y0, rtol, h_max);
             let clock = Instant::now();
             let mut states = Vec::with_capacity(periods);
             for k in 1..=periods {
@@ -210,18 +201,40 @@ fn main() {
     }
 }
 
-/// Nanoseconds per evaluation of the inputs (printed with `INPUTS=1`).
-#[allow(dead_code)]
-pub fn time_inputs() {
-    use double_helical_gear::solver::exponential::Semilinear;
+/// The paper's case at its start (`Simulation::new`): the model, the torques, the state.
+fn paper_case() -> (GearModel, Torques, [f64; N_STATES]) {
     let params = Params::default();
     let torques = Torques::default();
     let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
     let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
-    let y0 = sim.state();
-    let (split, sys) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
-    let mut r: [f64; 8] =
-        std::array::from_fn(|j| split.readings[j].iter().zip(&y0).map(|(a, b)| a * b).sum());
+    (model, torques, sim.state())
+}
+
+/// The exponential method on the paper's case at rtol `rtol`, steps at most `h_max`.
+fn exponential_on<'a>(
+    model: &'a GearModel,
+    torques: Torques,
+    y0: &[f64; N_STATES],
+    rtol: f64,
+    h_max: f64,
+) -> (Exponential<N_STATES, 8, 5>, MeshInputs<'a>) {
+    let (split, sys) = model.semilinear(model.modes_of(0.0, y0), TorqueRamp::constant(torques));
+    let settings = Settings {
+        rtol,
+        scale: model.error_scales(torques),
+        h_max,
+        h_min: 0.0,
+        max_steps_per_call: 0,
+    };
+    (Exponential::new(&split, settings, 0.0, y0).unwrap(), sys)
+}
+
+/// Nanoseconds per evaluation of the inputs (printed with `INPUTS=1`).
+fn time_inputs() {
+    use double_helical_gear::solver::exponential::Semilinear;
+    let (model, torques, y0) = paper_case();
+    let (exp, sys) = exponential_on(&model, torques, &y0, 1e-6, 0.0);
+    let mut r = exp.readings();
     let mut n = [0.0; 5];
     let count = 2_000_000;
     let clock = Instant::now();
@@ -237,26 +250,12 @@ pub fn time_inputs() {
     );
 }
 
-/// Nanoseconds per step at 24 steps per mesh period over 0.5 s in one call
+/// Nanoseconds per step at 24 steps per mesh period over 0.2 s in one call
 /// (`STEP_ONLY=1`).
-#[allow(dead_code)]
-pub fn step_only() {
-    let params = Params::default();
-    let torques = Torques::default();
-    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
-    let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
-    let y0 = sim.state();
+fn step_only() {
+    let (model, torques, y0) = paper_case();
     let period = 2.0 * PI / model.geometry().w_h;
-    let (split, mut sys) =
-        model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
-    let settings = Settings {
-        rtol: 0.1,
-        scale: model.error_scales(torques),
-        h_max: period / 24.0,
-        h_min: 0.0,
-        max_steps_per_call: 0,
-    };
-    let mut exp = Exponential::new(&split, settings, 0.0, &y0).unwrap();
+    let (mut exp, mut sys) = exponential_on(&model, torques, &y0, 0.1, period / 24.0);
     let clock = Instant::now();
     exp.advance_to(&mut sys, 0.2).unwrap();
     let s = exp.stats();
@@ -270,43 +269,14 @@ pub fn step_only() {
 }
 
 /// Microseconds per coefficient set (`SETS=1`).
-#[allow(dead_code)]
-pub fn time_sets() {
-    use double_helical_gear::solver::exponential::{Coefficients, ModalForm};
-    let params = Params::default();
-    let torques = Torques::default();
-    let model = GearModel::loaded(params.clone(), Some(torques.motor)).expect("model");
-    let sim = Simulation::new(params, SolverOptions::default(), torques, 0.0).unwrap();
-    let y0 = sim.state();
-    let (split, _) = model.semilinear(model.modes_of(0.0, &y0), TorqueRamp::constant(torques));
-    let scale = model.error_scales(torques);
-    let form = ModalForm::new(&split.linear, &scale).unwrap();
-    let reading = std::array::from_fn(|r| {
-        std::array::from_fn(|c| {
-            (0..N_STATES)
-                .map(|i| split.readings[r][i] * form.basis[i][c])
-                .sum()
-        })
-    });
-    let direction = std::array::from_fn(|j| {
-        std::array::from_fn(|r| {
-            (0..N_STATES)
-                .map(|i| form.inverse[r][i] * split.directions[j][i])
-                .sum()
-        })
-    });
-    let inv_tol = scale.map(|s| 1e6 / s);
+fn time_sets() {
+    let (model, torques, y0) = paper_case();
+    let (exp, _) = exponential_on(&model, torques, &y0, 1e-6, 0.0);
     let count = 2000;
     let clock = Instant::now();
     let mut acc = 0.0;
     for k in 0..count {
-        let c = Coefficients::<N_STATES, 8, 5>::new(
-            &form,
-            &reading,
-            &direction,
-            &inv_tol,
-            1e-5 * (1.0 + k as f64 * 1e-4),
-        );
+        let c = exp.coefficients_at(1e-5 * (1.0 + k as f64 * 1e-4));
         acc += c.gram[0][0];
     }
     println!(

@@ -150,6 +150,12 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         self.stats
     }
 
+    /// A fresh set of coefficients for a step of `h` (what a step size the ladder does not
+    /// keep costs; the benchmark times it).
+    pub fn coefficients_at(&self, h: f64) -> Coefficients<N, K, M> {
+        Coefficients::new(&self.form, &self.reading, &self.direction, &self.inv_tol, h)
+    }
+
     /// The modal form of the linear part.
     pub fn form(&self) -> &ModalForm<N> {
         &self.form
