@@ -161,6 +161,14 @@ impl MeshInputs<'_> {
         (delta, rate, kelvin_voigt, rest)
     }
 
+    /// The inputs from the mesh forces' rests at `t`: theirs, the torques, gravity (1).
+    #[inline(always)]
+    fn inputs_from(&self, t: f64, rest: Pair) -> [f64; N_INPUTS] {
+        let [r0, r1] = rest.to_array();
+        let torques = self.inputs.at(t);
+        [r0, r1, torques.motor, torques.load, 1.0]
+    }
+
     /// The contact modes the system is in.
     pub fn modes(&self) -> ContactModes {
         self.modes
@@ -194,9 +202,7 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
         let (delta, _, kelvin_voigt, rest) = self.mesh_at(t, r);
         self.model
             .switching_from(self.modes, delta.to_array(), kelvin_voigt.to_array(), g);
-        let [r0, r1] = rest.to_array();
-        let torques = self.inputs.at(t);
-        *n = [r0, r1, torques.motor, torques.load, 1.0];
+        *n = self.inputs_from(t, rest);
     }
 
     /// `GearSystem::switch`: each helix's next mode after its crossed functions.
@@ -223,8 +229,6 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
     #[inline(always)]
     fn inputs(&self, t: f64, r: &[f64; N_READINGS], n: &mut [f64; N_INPUTS]) {
         let (_, _, _, rest) = self.mesh_at(t, r);
-        let [r0, r1] = rest.to_array();
-        let torques = self.inputs.at(t);
-        *n = [r0, r1, torques.motor, torques.load, 1.0];
+        *n = self.inputs_from(t, rest);
     }
 }

@@ -156,11 +156,6 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         Coefficients::new(&self.form, &self.reading, &self.direction, &self.inv_tol, h)
     }
 
-    /// The modal form of the linear part.
-    pub fn form(&self) -> &ModalForm<N> {
-        &self.form
-    }
-
     /// The physical state y = V q.
     pub fn state(&self) -> [f64; N] {
         std::array::from_fn(|i| dot(&self.form.basis[i], &self.q))
