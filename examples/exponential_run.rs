@@ -188,7 +188,7 @@ fn main() {
             }
         }
         println!(
-            "{{\"method\":\"exponential\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"events\":{},\"cut\":{},\"aimed\":{},\"cpu_s_per_s\":{:.4}}}",
+            "{{\"method\":\"exponential\",\"rtol\":{rtol:e},\"error_fst\":{:.3e},\"steps_per_period\":{:.1},\"rejected\":{},\"coefficient_sets\":{},\"events\":{},\"cut\":{},\"aimed\":{},\"rhs_evals\":{},\"cpu_s_per_s\":{:.4}}}",
             error(&states),
             stats.steps as f64 / periods as f64,
             stats.rejected,
@@ -196,6 +196,7 @@ fn main() {
             stats.events,
             stats.cut,
             stats.aimed,
+            stats.rhs_evals,
             best / simulated
         );
     }
@@ -257,7 +258,10 @@ fn step_only() {
     let period = 2.0 * PI / model.geometry().w_h;
     let (mut exp, mut sys) = exponential_on(&model, torques, &y0, 0.1, period / 24.0);
     let clock = Instant::now();
-    exp.advance_to(&mut sys, 0.2).unwrap();
+    let span = std::env::var("SPAN")
+        .map(|w| w.parse().unwrap())
+        .unwrap_or(0.2);
+    exp.advance_to(&mut sys, span).unwrap();
     let s = exp.stats();
     println!(
         "{{\"ns_per_step\":{:.1},\"steps\":{},\"sets\":{},\"y0\":{:e}}}",

@@ -8,15 +8,17 @@ use crate::model::{
     SpurLines, TorqueRamp, Torques, N_STATES,
 };
 use crate::solver::{Integrator, Settings};
+use stepper::Stepper;
 
 mod continuation;
 mod from_state;
 mod options;
 mod saved;
+mod stepper;
 
 /// Counters of the integrator since the start.
 pub use crate::solver::Stats;
-pub use options::{SimError, SolverOptions};
+pub use options::{SimError, SolverMethod, SolverOptions};
 
 /// A change of contact mode of one helix at a located switch (docs/model.md section 3).
 pub type ContactEvent = ModeChange;
@@ -24,7 +26,8 @@ pub type ContactEvent = ModeChange;
 #[derive(Clone, Debug)]
 pub struct Simulation {
     model: GearModel,
-    integrator: Integrator<N_STATES>,
+    /// `dopri5` or the exponential method (`SolverOptions::method`).
+    integrator: Stepper,
     inputs: TorqueRamp,
     /// The contact modes at `time()` (the model's discrete state). A communication step
     /// much shorter than the solver's natural step is served from one step taken past it
@@ -79,12 +82,12 @@ impl Simulation {
                 "the parameters give {name} = {v} at the start: they are out of any physical range"
             )));
         }
-        let integrator =
-            Integrator::new(settings, t_start, y0).map_err(|e| SimError::Initial(e.to_string()))?;
         let inputs = TorqueRamp {
             t0: t_start,
             ..TorqueRamp::constant(torques)
         };
+        let integrator =
+            Stepper::new(options.method, &model, settings, t_start, y0, modes, inputs)?;
         Ok(Simulation {
             model,
             integrator,
@@ -187,37 +190,32 @@ impl Simulation {
         }
         let ramped = self.inputs.rate != Torques::ZERO;
         let start = self.time();
-        let mut sys = GearSystem::with_modes(&self.model, self.inputs, self.modes, self.spur);
-        if self.model.friction().on() {
-            sys.work = Some(MeshWork::default());
-        }
-        self.integrator.set_stop_at_switch(stop_at_change);
-        // The system's functions and friction fixed at compile time (`GearSystem`).
-        let integrator = &mut self.integrator;
-        let (result, sys) = if self.model.friction().on() {
-            let mut sys = sys.with_events::<WITH_SPUR_LINES, true>();
-            let mut result = run(integrator, &mut sys, ramped, t_end);
-            // A spur gear's lines switch too, but only a contact change ends the call
-            // early: past a switch of the lines alone it goes on.
-            while stop_at_change
-                && result.is_ok()
-                && sys.changes.is_empty()
-                && integrator.time() < t_end
-            {
-                result = run(integrator, &mut sys, ramped, t_end);
+        let (result, events) = match &mut self.integrator {
+            Stepper::Dopri5(integrator) => {
+                let (result, sys) = advance_dopri5(
+                    integrator,
+                    &self.model,
+                    (self.inputs, self.modes, self.spur),
+                    ramped,
+                    t_end,
+                    stop_at_change,
+                );
+                self.modes = sys.modes();
+                self.spur = sys.spur();
+                if t_end > start {
+                    self.last_work = sys.work;
+                }
+                (result, sys.changes)
             }
-            (result, sys.with_events::<N_SWITCHES, false>())
-        } else {
-            let mut sys = sys;
-            (run(integrator, &mut sys, ramped, t_end), sys)
+            Stepper::Exponential(method) => {
+                let mut sys = self.model.mesh_inputs(self.modes, self.inputs);
+                method.set_stop_at_switch(stop_at_change);
+                let result = method.advance_to(&mut sys, t_end);
+                method.set_stop_at_switch(false);
+                self.modes = sys.modes();
+                (result, sys.changes)
+            }
         };
-        self.integrator.set_stop_at_switch(false);
-        self.modes = sys.modes();
-        self.spur = sys.spur();
-        if t_end > start {
-            self.last_work = sys.work;
-        }
-        let events = sys.changes;
         result.map_err(|e| SimError::Solver {
             last_time: self.integrator.time(),
             message: e.to_string(),
@@ -271,6 +269,47 @@ impl Simulation {
     pub fn step_size(&self) -> f64 {
         self.integrator.step_size()
     }
+}
+
+/// `dopri5` from the held inputs, modes and spur lines to `t_end` (with
+/// `stop_at_change`: to the first contact change), on the system with the model's
+/// friction compiled in or out (`GearSystem`). Returns the system at the end.
+fn advance_dopri5<'m>(
+    integrator: &mut Integrator<N_STATES>,
+    model: &'m GearModel,
+    (inputs, modes, spur): (TorqueRamp, ContactModes, [SpurLines; 2]),
+    ramped: bool,
+    t_end: f64,
+    stop_at_change: bool,
+) -> (
+    Result<(), crate::solver::SolverError>,
+    GearSystem<'m, N_SWITCHES, false>,
+) {
+    let mut sys = GearSystem::with_modes(model, inputs, modes, spur);
+    if model.friction().on() {
+        sys.work = Some(MeshWork::default());
+    }
+    integrator.set_stop_at_switch(stop_at_change);
+    // The system's functions and friction fixed at compile time (`GearSystem`).
+    let (result, sys) = if model.friction().on() {
+        let mut sys = sys.with_events::<WITH_SPUR_LINES, true>();
+        let mut result = run(integrator, &mut sys, ramped, t_end);
+        // A spur gear's lines switch too, but only a contact change ends the call
+        // early: past a switch of the lines alone it goes on.
+        while stop_at_change
+            && result.is_ok()
+            && sys.changes.is_empty()
+            && integrator.time() < t_end
+        {
+            result = run(integrator, &mut sys, ramped, t_end);
+        }
+        (result, sys.with_events::<N_SWITCHES, false>())
+    } else {
+        let mut sys = sys;
+        (run(integrator, &mut sys, ramped, t_end), sys)
+    };
+    integrator.set_stop_at_switch(false);
+    (result, sys)
 }
 
 /// The integrator on `sys` to `t_end` (ramped inputs: exactly; else short calls from a

@@ -38,7 +38,7 @@ fn table_is_sorted_and_complete() {
     // docs/model.md section 7: 2 x 9 per helix (with the deflection rate), 2 totals, 4
     // speeds/angles, 12 coordinates, 12 p, 8 reactions; section 8: 36 parameters and 4
     // options; section 11: 11 parameters (the gear data, meshHarmonics) and 1 option
-    // (meshStiffness); 3 solver options; section 12: 2 x 4 per helix, the loss and the
+    // (meshStiffness); 4 solver options (solver.method, section 9); section 12: 2 x 4 per helix, the loss and the
     // efficiency, 4 reactions, 4 parameters and 1 option (frictionLaw).
     assert_eq!(
         count(|k| matches!(k, Kind::RealOutput(_) | Kind::IntegerOutput(_))),
@@ -53,7 +53,7 @@ fn table_is_sorted_and_complete() {
                 | Kind::BooleanParameter(_)
         )
     });
-    assert_eq!(parameters, 36 + 4 + 11 + 1 + 3 + 4 + 1);
+    assert_eq!(parameters, 36 + 4 + 11 + 1 + 4 + 4 + 1);
     assert_eq!(count(|k| matches!(k, Kind::RealInput(_))), 2);
     // Section 2's 7 and F_st; section 11's 8.
     assert_eq!(count(|k| matches!(k, Kind::RealCalculated(_))), 8 + 8);

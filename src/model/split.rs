@@ -46,15 +46,11 @@ impl GearModel {
         modes: ContactModes,
         inputs: TorqueRamp,
     ) -> (Splitting<N_STATES, N_READINGS, N_INPUTS>, MeshInputs<'_>) {
-        let b = self.branches(modes);
-        let contact = self.branches([ContactMode::Drive; 2]);
-        let (active, spring) = (
-            Pair::from_array(contact.active),
-            Pair::from_array(contact.spring),
+        let sys = self.mesh_inputs(modes, inputs);
+        let (ks, cs) = (
+            sys.linear_stiffness.to_array(),
+            sys.linear_damping.to_array(),
         );
-        let linear_stiffness = active * spring * Pair::splat(self.coeffs.k_mn);
-        let linear_damping = active * Pair::splat(self.coeffs.c0);
-        let (ks, cs) = (linear_stiffness.to_array(), linear_damping.to_array());
         let mut linear = self.support_jacobian();
         let v = N_DOF;
         let mut directions = [[0.0; N_STATES]; N_INPUTS];
@@ -104,16 +100,26 @@ impl GearModel {
             readings,
             directions,
         };
-        let sys = MeshInputs {
+        (split, sys)
+    }
+
+    /// The inputs of the semilinear form alone (`semilinear`), without its constant
+    /// matrices: for each call of an integrator that keeps them.
+    pub fn mesh_inputs(&self, modes: ContactModes, inputs: TorqueRamp) -> MeshInputs<'_> {
+        let contact = self.branches([ContactMode::Drive; 2]);
+        let (active, spring) = (
+            Pair::from_array(contact.active),
+            Pair::from_array(contact.spring),
+        );
+        MeshInputs {
             model: self,
             inputs,
             modes,
-            branches: b,
+            branches: self.branches(modes),
             changes: Vec::new(),
-            linear_stiffness,
-            linear_damping,
-        };
-        (split, sys)
+            linear_stiffness: active * spring * Pair::splat(self.coeffs.k_mn),
+            linear_damping: active * Pair::splat(self.coeffs.c0),
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 //! a parameter sweep to the next, so that the next point starts on the attractor the
 //! previous one reached (which is what makes jumps and hysteresis visible).
 
-use super::{fingerprint, SimError, Simulation, H_MIN_PER_NATURAL_TIME};
+use super::{fingerprint, SimError, Simulation, Stepper, H_MIN_PER_NATURAL_TIME};
 use crate::model::{GearModel, MeshPhase, TorqueRamp, GEAR, N_DOF, N_STATES, PINION, ROTATION};
 use crate::solver::{Integrator, Settings, SolverState};
 
@@ -59,23 +59,45 @@ impl Simulation {
         } else {
             (self.time(), self.inputs)
         };
-        let mut integrator =
-            Integrator::new(settings, t, y).map_err(|e| SimError::Initial(e.to_string()))?;
-        let previous = self.integrator.state();
-        integrator
-            .set_state(&SolverState {
-                t,
-                y,
-                // The right-hand side changed with the parameters and the velocities.
-                dydt: None,
-                h: previous.h,
-                err_prev: previous.err_prev,
-                // The contact thresholds may have moved (b_n): evaluated afresh.
-                event_signs: None,
-                events_here: 0,
-                stats: previous.stats,
-            })
-            .map_err(|e| SimError::Initial(e.to_string()))?;
+        let integrator = match &self.integrator {
+            Stepper::Dopri5(previous) => {
+                let mut integrator = Integrator::new(settings, t, y)
+                    .map_err(|e| SimError::Initial(e.to_string()))?;
+                let previous = previous.state();
+                integrator
+                    .set_state(&SolverState {
+                        t,
+                        y,
+                        // The right-hand side changed with the parameters and the velocities.
+                        dydt: None,
+                        h: previous.h,
+                        err_prev: previous.err_prev,
+                        // The contact thresholds may have moved (b_n): evaluated afresh.
+                        event_signs: None,
+                        events_here: 0,
+                        stats: previous.stats,
+                    })
+                    .map_err(|e| SimError::Initial(e.to_string()))?;
+                Stepper::Dopri5(integrator)
+            }
+            Stepper::Exponential(previous) => {
+                // A new linear part and modal form; the controller and counters carry on.
+                let modes = model.modes_of(t, &y);
+                let mut next = Stepper::new(
+                    self.integrator.method(),
+                    &model,
+                    settings,
+                    t,
+                    y,
+                    modes,
+                    inputs,
+                )?;
+                if let Stepper::Exponential(method) = &mut next {
+                    method.carry_controller(previous);
+                }
+                next
+            }
+        };
         // The thresholds and the rates moved: the modes of the state under the new model.
         let modes = model.modes_of(t, &y);
         let spur = model.spur_lines_of(t, &y);

@@ -2,9 +2,9 @@
 //! (docs/model.md section 5): for the periodic orbits (docs/orbits.md), whose initial
 //! states come from a shooting method and are checked by simulating them afresh.
 
-use super::{fingerprint, SimError, Simulation, H_MIN_PER_NATURAL_TIME};
+use super::{fingerprint, SimError, Simulation, Stepper, H_MIN_PER_NATURAL_TIME};
 use crate::model::{GearModel, Params, TorqueRamp, Torques, N_STATES};
-use crate::solver::{Integrator, Settings};
+use crate::solver::Settings;
 
 impl Simulation {
     /// As `new`, but from the state `y0` at `t_start`, in the contact modes it lies in.
@@ -28,15 +28,16 @@ impl Simulation {
         };
         let modes = model.modes_of(t_start, &y0);
         let spur = model.spur_lines_of(t_start, &y0);
+        let inputs = TorqueRamp {
+            t0: t_start,
+            ..TorqueRamp::constant(torques)
+        };
         let integrator =
-            Integrator::new(settings, t_start, y0).map_err(|e| SimError::Initial(e.to_string()))?;
+            Stepper::new(options.method, &model, settings, t_start, y0, modes, inputs)?;
         Ok(Simulation {
             model,
             integrator,
-            inputs: TorqueRamp {
-                t0: t_start,
-                ..TorqueRamp::constant(torques)
-            },
+            inputs,
             modes,
             spur,
             last_work: None,

@@ -2,9 +2,25 @@
 
 use crate::model::ParamError;
 
+/// The integrator of a simulation (docs/model.md section 9).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum SolverMethod {
+    /// Dormand and Prince's explicit 5(4) method with its dense output and the step taken
+    /// ahead for short calls.
+    #[default]
+    Dopri5,
+    /// The exponential method: the linear part's flow exact in its modal form, the mesh
+    /// by Hochbruck and Ostermann's fourth-order stages. Not with friction.
+    Exponential,
+}
+
 /// Solver settings exposed to users (FMI parameters `solver.*`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverOptions {
+    /// The integrator (`solver.method`).
+    #[serde(default)]
+    pub method: SolverMethod,
     /// Relative tolerance; each state's error is measured against rtol times its
     /// natural scale (b_n for displacements, b_n w_n for velocities, ...).
     pub rtol: f64,
@@ -17,6 +33,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         SolverOptions {
+            method: SolverMethod::Dopri5,
             rtol: 1e-6,
             h_max: 0.0,
             max_steps_per_call: 0,

@@ -1,7 +1,7 @@
 //! A simulation's saved state: everything needed to continue bit-exactly, as versioned
 //! bytes (the FMU-state envelope adds its own magic and GUID around them).
 
-use super::{SimError, Simulation};
+use super::{SimError, Simulation, Stepper};
 use crate::codec::{Reader, Writer};
 use crate::model::N_STATES;
 use crate::model::{ContactMode, ContactModes, MeshWork, SpurLines, TorqueRamp, Torques};
@@ -12,7 +12,14 @@ const MAGIC: [u8; 8] = *b"DHG-SIM\0";
 /// 4: the step ahead is the integrator's (`solver::StepAhead`: served time, step, events
 /// pending at its end); the modes are those at the simulation's time.
 /// 5: the friction's spur lines and the work of the last call (docs/model.md section 12).
-const VERSION: u32 = 5;
+/// 6: the integrator's method (0 `dopri5`, 1 the exponential method) before its state.
+const VERSION: u32 = 6;
+
+/// The integrator's part of a saved state.
+enum SavedStepper {
+    Dopri5(SolverState<N_STATES>, Option<StepAhead<N_STATES>>),
+    Exponential(Vec<u8>),
+}
 
 impl Simulation {
     /// Time, states, contact modes, torques and rates, step size, counters and the step
@@ -32,14 +39,21 @@ impl Simulation {
             None => w.u8(0),
             Some(work) => w.u8(1).f64(work.loss).f64(work.input),
         };
-        w.block(&self.integrator.state().to_bytes());
-        match self.integrator.step_ahead_state() {
-            None => {
-                w.u8(0);
+        match &self.integrator {
+            Stepper::Dopri5(integrator) => {
+                w.u8(0).block(&integrator.state().to_bytes());
+                match integrator.step_ahead_state() {
+                    None => {
+                        w.u8(0);
+                    }
+                    Some(ahead) => {
+                        w.u8(1);
+                        ahead.write(&mut w);
+                    }
+                }
             }
-            Some(ahead) => {
-                w.u8(1);
-                ahead.write(&mut w);
+            Stepper::Exponential(method) => {
+                w.u8(1).block(&method.save());
             }
         }
         w.bytes
@@ -60,14 +74,30 @@ impl Simulation {
                 "saved state version {version}, this FMU reads {VERSION}"
             )));
         }
-        let (inputs, (modes, spur, last_work), solver, ahead) =
+        let (inputs, (modes, spur, last_work), saved) =
             self.read(&mut r).map_err(SimError::State)?;
         // Checked on a copy, so that a refused state changes nothing.
         let mut integrator = self.integrator.clone();
-        integrator
-            .set_state(&solver)
-            .and_then(|()| integrator.set_step_ahead(ahead))
-            .map_err(|e| SimError::State(e.to_string()))?;
+        match (&mut integrator, saved) {
+            (Stepper::Dopri5(i), SavedStepper::Dopri5(solver, ahead)) => i
+                .set_state(&solver)
+                .and_then(|()| i.set_step_ahead(ahead))
+                .map_err(|e| SimError::State(e.to_string()))?,
+            (Stepper::Exponential(e), SavedStepper::Exponential(bytes)) => {
+                e.restore(&bytes).map_err(SimError::State)?
+            }
+            (_, saved) => {
+                let method = |s: &SavedStepper| match s {
+                    SavedStepper::Dopri5(..) => "dopri5",
+                    SavedStepper::Exponential(_) => "exponential",
+                };
+                return Err(SimError::State(format!(
+                    "saved with solver.method {}, this instance runs {:?}",
+                    method(&saved),
+                    self.integrator.method()
+                )));
+            }
+        }
         self.integrator = integrator;
         self.inputs = inputs;
         self.modes = modes;
@@ -84,8 +114,7 @@ impl Simulation {
         (
             TorqueRamp,
             (ContactModes, [SpurLines; 2], Option<MeshWork>),
-            SolverState<N_STATES>,
-            Option<StepAhead<N_STATES>>,
+            SavedStepper,
         ),
         String,
     > {
@@ -112,14 +141,21 @@ impl Simulation {
             }
             _ => return Err("saved state has a malformed work of the last step".into()),
         };
-        let solver = SolverState::from_bytes(r.block("the solver state")?)?;
-        let ahead = match r.u8("the step ahead")? {
-            0 => None,
-            1 => Some(StepAhead::read(r, solver.t)?),
-            _ => return Err("saved state has a malformed tail".into()),
+        let saved = match r.u8("the solver method")? {
+            0 => {
+                let solver = SolverState::from_bytes(r.block("the solver state")?)?;
+                let ahead = match r.u8("the step ahead")? {
+                    0 => None,
+                    1 => Some(StepAhead::read(r, solver.t)?),
+                    _ => return Err("saved state has a malformed tail".into()),
+                };
+                SavedStepper::Dopri5(solver, ahead)
+            }
+            1 => SavedStepper::Exponential(r.block("the exponential method's state")?.to_vec()),
+            m => return Err(format!("saved state has solver method {m}, not 0 or 1")),
         };
         r.finish("the saved state")?;
-        Ok((inputs, (modes, spur, last_work), solver, ahead))
+        Ok((inputs, (modes, spur, last_work), saved))
     }
 }
 

@@ -371,6 +371,7 @@ pub(super) fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
     partial.iter().sum::<f64>() == 0.0
 }
 
+#[inline(always)]
 pub(super) fn sign_bits(g: &[f64]) -> u32 {
     g.iter().enumerate().fold(
         0,

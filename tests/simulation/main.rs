@@ -2,6 +2,7 @@
 //! state, short communication steps, extreme inputs, the continuation of a sweep.
 //! One test binary (docs/testing.md).
 
+mod simulation_exponential;
 mod simulation_extremes;
 mod simulation_friction;
 mod simulation_power_balance;

@@ -77,11 +77,12 @@ fn foreign_truncated_and_non_finite_buffers_are_refused_and_change_nothing() {
     let mut nan_torque = saved.clone();
     nan_torque[28..36].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
     refuse(&mut sim, &nan_torque, "not finite");
-    // A state of the integrator: y[0], after the simulation's 117-byte header (66 before
-    // the friction's spur lines, 2 x 25 bytes, and the flag of the last call's work), the
-    // integrator's magic, version, N, t, h and controller memory.
+    // A state of the integrator: y[0], after the simulation's 118-byte header (66 before
+    // the friction's spur lines, 2 x 25 bytes, the flag of the last call's work and the
+    // byte of the solver method), the integrator's magic, version, N, t, h and controller
+    // memory.
     let mut nan_state = saved.clone();
-    let y0 = 117 + 16 + 24;
+    let y0 = 118 + 16 + 24;
     nan_state[y0..y0 + 8].copy_from_slice(&f64::INFINITY.to_bits().to_le_bytes());
     refuse(&mut sim, &nan_state, "state 0 is inf");
     // A simulation with other parameters.

@@ -49,42 +49,62 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     /// `t_new` (inputs `n_new` there): h^5 E(Z) D n'''' (`QUADRATURE` in
     /// `coefficients.rs`), n'''' from the fourth divided difference over the last four
     /// accepted times and the step's end. None until four are remembered.
+    #[inline(always)]
     pub(super) fn quadrature_error(
         &self,
         c: &Coefficients<N, K, M>,
         t_new: f64,
         n_new: &[f64; M],
+        varying: usize,
     ) -> Option<f64> {
         if self.history_len < 4 {
             return None;
         }
-        let mut x = [0.0; 5];
-        let mut f = [[0.0; M]; 5];
-        for (i, (t, n)) in self.history.iter().enumerate() {
-            x[i] = *t;
-            f[i] = *n;
-        }
-        x[4] = t_new;
-        f[4] = *n_new;
-        for level in 1..5 {
-            for i in (level..5).rev() {
-                let dx = x[i] - x[i - level];
-                if dx.is_nan() || dx <= 0.0 {
-                    return None;
-                }
-                let (lower, upper) = f.split_at_mut(i);
-                for (a, b) in upper[0].iter_mut().zip(&lower[i - 1]) {
-                    *a = (*a - b) / dx;
+        // The fourth divided difference in Lagrange's form, sum_i n_i / prod_(j != i)
+        // (t_i - t_j): one division, and only the inputs that vary (a constant input's
+        // difference is zero).
+        let x = [
+            self.history[0].0,
+            self.history[1].0,
+            self.history[2].0,
+            self.history[3].0,
+            t_new,
+        ];
+        let mut denominators = [1.0; 5];
+        for i in 0..5 {
+            for j in 0..5 {
+                if j != i {
+                    denominators[i] *= x[i] - x[j];
                 }
             }
         }
         let h = t_new - x[3];
+        let all: f64 = denominators.iter().product();
+        if !(all.is_finite() && all != 0.0 && h > 0.0) {
+            return None;
+        }
+        let inverse_all = 1.0 / all;
         let h4 = 24.0 * h * h * h * h;
-        let d: [f64; M] = std::array::from_fn(|j| h4 * f[4][j]);
+        // 1 / d_i = (prod_(k != i) d_k) / prod d.
+        let weights: [f64; 5] = std::array::from_fn(|i| {
+            let others: f64 = (0..5)
+                .filter(|&k| k != i)
+                .map(|k| denominators[k])
+                .product();
+            h4 * others * inverse_all
+        });
+        let mut d = [0.0; M];
+        for (j, dj) in d.iter_mut().enumerate().take(varying) {
+            *dj = (0..4)
+                .map(|i| weights[i] * self.history[i].1[j])
+                .sum::<f64>()
+                + weights[4] * n_new[j];
+        }
         Some(gram_norm(&c.gram_quadrature, &d))
     }
 
     /// Adds the current time and inputs to the history.
+    #[inline(always)]
     pub(super) fn remember(&mut self) {
         if self.history_len == 4 {
             self.history.rotate_left(1);
@@ -132,7 +152,7 @@ mod tests {
         let index = exp.coefficients_for(h);
         let c = exp.kept[index].clone();
         let got = exp
-            .quadrature_error(&c, times[3] + h, &n(times[3] + h))
+            .quadrature_error(&c, times[3] + h, &n(times[3] + h), 5)
             .unwrap();
         let d: [f64; 5] = std::array::from_fn(|j| 24.0 * h.powi(4) * lead[j]);
         let expected = (0..5)
@@ -147,7 +167,7 @@ mod tests {
         // Fewer than four remembered times: no estimate.
         exp.history_len = 3;
         assert!(exp
-            .quadrature_error(&c, times[3] + h, &n(times[3] + h))
+            .quadrature_error(&c, times[3] + h, &n(times[3] + h), 5)
             .is_none());
     }
 }

@@ -16,6 +16,7 @@ const RUNGS: [f64; 8] = [
 
 /// log2(x) for x > 0 normal, to about 1e-4: the controller's factor needs no more, and
 /// this costs a few operations instead of libm's log and exp per step (docs/decisions.md).
+#[inline(always)]
 pub(super) fn rough_log2(x: f64) -> f64 {
     let bits = x.to_bits();
     let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
@@ -27,6 +28,7 @@ pub(super) fn rough_log2(x: f64) -> f64 {
 }
 
 /// 2^x for |x| < 1000, to about 1e-7 (`rough_log2`).
+#[inline(always)]
 pub(super) fn rough_exp2(x: f64) -> f64 {
     let k = x.floor();
     let f = (x - k) * std::f64::consts::LN_2;
@@ -41,6 +43,7 @@ pub(super) fn rough_exp2(x: f64) -> f64 {
 }
 
 /// The largest 2^(k/8) <= h (h > 0, normal): from h's exponent and mantissa.
+#[inline(always)]
 pub(super) fn rung_below(h: f64) -> f64 {
     let bits = h.to_bits();
     let exponent = bits & (0x7ff << 52);

@@ -12,6 +12,7 @@ mod estimate;
 mod ladder;
 mod modal;
 mod phi;
+mod saved;
 mod search;
 mod stepper;
 

@@ -133,19 +133,20 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
 
     /// The events `crossed` at the current time (g_new their functions): the system may
     /// switch, and the functions are read anew (the crossed ones keep their new signs,
-    /// which a fresh reading at round-off from zero could not tell).
+    /// which a fresh reading at round-off from zero could not tell). Returns whether the
+    /// system switched.
     pub(super) fn fire<S: Semilinear<N, K, M>>(
         &mut self,
         sys: &mut S,
         crossed: u32,
         g_new: &[f64; MAX_EVENTS],
-    ) {
+    ) -> bool {
         let e = S::N_EVENTS;
         let new_signs = sign_bits(&g_new[..e]);
         self.g[..e].copy_from_slice(&g_new[..e]);
         self.signs = Some(new_signs);
         if crossed == 0 {
-            return;
+            return false;
         }
         self.stats.events += 1;
         let events: Vec<Event> = (0..e)
@@ -170,7 +171,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 signs = signs & !(1 << i) | (sign_bits(&fresh[i..i + 1]) << i);
             }
             self.signs = Some(signs);
+            return true;
         }
+        false
     }
 }
 

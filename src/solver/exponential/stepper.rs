@@ -21,6 +21,12 @@ pub(super) const SUBSTEP: f64 = 1.0;
 const BETA: f64 = 0.08;
 const ALPHA: f64 = 0.25 - 0.75 * BETA;
 const SAFETY: f64 = 0.8;
+/// The next step is the smallest of the controller's proposals after the last WINDOW
+/// accepted steps, so that it does not grow again right after a phase of the mesh
+/// period that asked for short steps: at the same steps a period this gives the forces
+/// of uniform steps, a third of the error of the proposal alone (docs/decisions.md, "A
+/// stiff-aware integrator, 3").
+const WINDOW: usize = 3;
 
 /// What the integrator has done.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -74,6 +80,12 @@ pub struct Exponential<const N: usize, const K: usize, const M: usize> {
     /// of the quadrature's error (`quadrature_error`). Cleared at a switch.
     pub(super) history: [(f64, [f64; M]); 4],
     pub(super) history_len: usize,
+    /// The controller's proposals after the last WINDOW accepted steps (`proposal_count`
+    /// made): the next step is their smallest.
+    pub(super) proposals: [f64; WINDOW],
+    pub(super) proposal_count: u64,
+    /// A call ends at the first switch of the system (`Semilinear::switch` changed it).
+    pub(super) stop_at_switch: bool,
 }
 
 impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
@@ -139,6 +151,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             physical: split.readings,
             history: [(0.0, [0.0; M]); 4],
             history_len: 0,
+            proposals: [0.0; WINDOW],
+            proposal_count: 0,
+            stop_at_switch: false,
         })
     }
 
@@ -242,7 +257,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
                 let t_hi = aimed.unwrap_or(t_end);
                 self.stats.aimed += u64::from(aimed.is_some());
                 let (crossed, g_new) = self.search_event(sys, t_hi);
-                self.fire(sys, crossed, &g_new);
+                if self.fire(sys, crossed, &g_new) && self.stop_at_switch {
+                    return Ok(());
+                }
                 continue;
             }
             let (h, last) = (rung, false);
@@ -253,7 +270,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             let (err, stages, r_end, n_end) =
                 attempt(c, sys, self.t, &self.q, &self.n, &mut g_new[..S::N_EVENTS]);
             self.stats.input_evals += 5;
-            let err = match self.quadrature_error(c, self.t + h, &n_end) {
+            let err = match self.quadrature_error(c, self.t + h, &n_end, sys.varying_inputs()) {
                 Some(q) => (err * err + q * q).sqrt(),
                 None => err,
             };
@@ -297,13 +314,21 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             self.n = n_end;
             self.t = t_new;
             self.remember();
-            if S::N_EVENTS > 0 {
-                self.fire(sys, crossed, &g_new);
-            }
+            let switched = S::N_EVENTS > 0 && self.fire(sys, crossed, &g_new);
             let log_err = rough_log2(err.max(1e-4));
             let factor = SAFETY * rough_exp2(BETA * self.log_err_prev - ALPHA * log_err);
             self.log_err_prev = log_err;
-            self.h = h * factor.clamp(0.2, 5.0);
+            self.proposals[(self.proposal_count % WINDOW as u64) as usize] =
+                h * factor.clamp(0.2, 5.0);
+            self.proposal_count += 1;
+            let filled = self.proposal_count.min(WINDOW as u64) as usize;
+            self.h = self.proposals[..filled]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            if switched && self.stop_at_switch {
+                return Ok(());
+            }
         }
         Ok(())
     }
@@ -311,6 +336,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     /// The modal state after a step with coefficients `c` and the inputs of its first,
     /// fourth and fifth stages (the current ones, `n4`, `n5`); inputs `varying`.. are
     /// constant over the step and take their three weights at once.
+    #[inline(always)]
     pub(super) fn updated(
         &self,
         c: &Coefficients<N, K, M>,
@@ -339,10 +365,19 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
     }
 
     /// The index in `kept` of the coefficients of step `h`, computed if not kept.
+    #[inline(always)]
     pub(super) fn coefficients_for(&mut self, h: f64) -> usize {
         if let Some(i) = self.kept.iter().position(|c| c.h == h) {
             return i;
         }
+        self.compute_coefficients(h)
+    }
+
+    /// A new coefficient set, kept in place of the oldest (out of the stepping loop's
+    /// code: it runs a few times a run).
+    #[cold]
+    #[inline(never)]
+    fn compute_coefficients(&mut self, h: f64) -> usize {
         if self.kept.len() == KEPT {
             self.kept.remove(0);
         }
