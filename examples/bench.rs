@@ -7,6 +7,9 @@
 //! whose instruction counts are repeatable on a shared machine where CPU times are not.
 //! `final_deflection_l` (the left mesh's deflection at the end) shows that a faster
 //! build still computes the same trajectory.
+//! The `_exponential` cases run `solver.method = exponential` (docs/model.md section 9);
+//! with their `dopri5` twins in the same run, a line `exponential_vs_dopri5` gives the
+//! ratio of the CPU per simulated second of each pair.
 //! `paper_5000rpm_iso6336` is the paper's case with `meshStiffness = iso6336` (8
 //! harmonics); when both run, a last line `iso6336_vs_given` gives the two CPU times per
 //! simulated second of the same run, their ratio and the step counts (docs/decisions.md,
@@ -21,7 +24,7 @@
 
 use double_helical_gear::fmi2;
 use double_helical_gear::model::{ContactLaw, FrictionLaw, MeshStiffness, Params, Torques};
-use double_helical_gear::simulation::{Simulation, SolverOptions};
+use double_helical_gear::simulation::{Simulation, SolverMethod, SolverOptions};
 use std::f64::consts::PI;
 
 struct Case {
@@ -34,6 +37,7 @@ struct Case {
     load: f64,
     stiffness: MeshStiffness,
     friction: FrictionLaw,
+    method: SolverMethod,
 }
 
 const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f64) -> Case {
@@ -45,6 +49,15 @@ const fn case(name: &'static str, rpm: f64, call: f64, law: ContactLaw, load: f6
         load,
         stiffness: MeshStiffness::Given,
         friction: FrictionLaw::None,
+        method: SolverMethod::Dopri5,
+    }
+}
+
+/// A case under `solver.method = exponential` (docs/model.md section 9).
+const fn exponential(name: &'static str, rpm: f64, call: f64) -> Case {
+    Case {
+        method: SolverMethod::Exponential,
+        ..case(name, rpm, call, ContactLaw::Paper, 1.0)
     }
 }
 
@@ -72,7 +85,7 @@ const FRICTION: Case = Case {
     )
 };
 
-const CASES: [Case; 9] = [
+const CASES: [Case; 13] = [
     case("paper_5000rpm", 5000.0, 1e-3, ContactLaw::Paper, 1.0),
     ISO6336,
     FRICTION,
@@ -115,6 +128,10 @@ const CASES: [Case; 9] = [
         ContactLaw::Paper,
         1.0,
     ),
+    exponential("paper_5000rpm_exponential", 5000.0, 1e-3),
+    exponential("contact_loss_6700rpm_exponential", 6700.0, 1e-3),
+    exponential("paper_5000rpm_fmu_steps_1e-5_exponential", 5000.0, 1e-5),
+    exponential("paper_5000rpm_fmu_steps_1e-6_exponential", 5000.0, 1e-6),
 ];
 
 fn cpu_seconds() -> f64 {
@@ -149,6 +166,8 @@ fn main() {
     }
     // CPU per simulated second of the paper's case under `given` and `iso6336`.
     let mut paper = [None; 3];
+    // CPU per simulated second of each case, for the exponential method's ratios.
+    let mut cpu_of = std::collections::HashMap::new();
     for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
@@ -169,6 +188,7 @@ fn main() {
         let teeth = params.z_p as f64;
         let options = SolverOptions {
             rtol,
+            method: case.method,
             ..SolverOptions::default()
         };
         let mut sim = Simulation::new(params, options, torques, 0.0)
@@ -202,6 +222,7 @@ fn main() {
             rtol,
             sim.outputs().mesh[0].deflection
         );
+        cpu_of.insert(case.name, cpu / sim_seconds);
         match case.name {
             "paper_5000rpm" => paper[0] = Some((cpu / sim_seconds, s.steps)),
             "paper_5000rpm_iso6336" => paper[1] = Some((cpu / sim_seconds, s.steps)),
@@ -216,6 +237,28 @@ fn main() {
              \"steps_none\":{none_steps},\"steps_constant\":{friction_steps}}}",
             friction / none
         );
+    }
+    // The exponential method against dopri5 in the same run: CPU ratios of each pair.
+    for (dopri5, exp) in [
+        ("paper_5000rpm", "paper_5000rpm_exponential"),
+        ("contact_loss_6700rpm", "contact_loss_6700rpm_exponential"),
+        (
+            "paper_5000rpm_fmu_steps_1e-5",
+            "paper_5000rpm_fmu_steps_1e-5_exponential",
+        ),
+        (
+            "paper_5000rpm_fmu_steps_1e-6",
+            "paper_5000rpm_fmu_steps_1e-6_exponential",
+        ),
+    ] {
+        if let (Some(d), Some(e)) = (cpu_of.get(dopri5), cpu_of.get(exp)) {
+            println!(
+                "{{\"case\":\"exponential_vs_dopri5\",\"dopri5\":\"{dopri5}\",\
+                 \"cpu_per_sim_second_dopri5\":{d:.4},\"cpu_per_sim_second_exponential\":{e:.4},\
+                 \"dopri5_over_exponential\":{:.3}}}",
+                d / e
+            );
+        }
     }
     if let [Some((given, given_steps)), Some((iso, iso_steps)), _] = paper {
         println!(

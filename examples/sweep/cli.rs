@@ -4,7 +4,7 @@
 
 use crate::engine::Plan;
 use crate::parameters;
-use double_helical_gear::simulation::SolverOptions;
+use double_helical_gear::simulation::{SolverMethod, SolverOptions};
 
 #[derive(clap::Args, Debug)]
 pub struct Recording {
@@ -23,6 +23,9 @@ pub struct Recording {
     /// Solver relative tolerance (solver.rtol).
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
+    /// The integrator (solver.method): dopri5 or exponential.
+    #[arg(long, default_value = "dopri5", value_parser = parse_method)]
+    pub method: SolverMethod,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -39,6 +42,7 @@ impl Recording {
             samples_per_period: self.samples_per_period,
             options: SolverOptions {
                 rtol: self.rtol,
+                method: self.method,
                 ..SolverOptions::default()
             },
         }
@@ -52,5 +56,16 @@ impl Recording {
                 .build_global()?;
         }
         Ok(())
+    }
+}
+
+/// `dopri5` or `exponential`, the FMI item names of `solver.method`.
+fn parse_method(name: &str) -> Result<SolverMethod, String> {
+    match name {
+        "dopri5" => Ok(SolverMethod::Dopri5),
+        "exponential" => Ok(SolverMethod::Exponential),
+        other => Err(format!(
+            "solver.method must be dopri5 or exponential, got {other:?}"
+        )),
     }
 }

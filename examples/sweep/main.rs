@@ -156,6 +156,7 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         "record_periods": plan.record_periods,
         "samples_per_period": plan.samples_per_period,
         "rtol": plan.options.rtol,
+        "method": format!("{:?}", plan.options.method).to_lowercase(),
         "simulated_seconds": simulated,
         "wall_seconds": wall,
         "sim_seconds_per_wall_second": simulated / wall,

@@ -3,7 +3,8 @@
 //! light-load rattle, the normal forces at the communication points of a run at the
 //! default tolerance stay within 1e-3 F_st of a run at a tolerance 1e-5 times smaller,
 //! for communication steps of 1e-6, 1e-5, 1e-4 and 1e-3 s over 10 ms; and the same with
-//! constant friction at the teeth (docs/model.md section 12).
+//! constant friction at the teeth (docs/model.md section 12), and under the exponential
+//! method (docs/model.md section 9).
 
 use crate::fmu_support::*;
 use double_helical_gear::model::{GearModel, Params, Torques};
@@ -47,8 +48,13 @@ fn cases() -> [Case; 3] {
     ]
 }
 
-/// `frictionLaw`: 1 none, 2 constant.
-fn instance(import: &Fmi2Import, case: &Case, law: i32, friction: i32, rtol: f64) -> InstanceCS {
+/// `frictionLaw`: 1 none, 2 constant; `solver.method`: 1 dopri5, 2 exponential.
+fn instance(
+    import: &Fmi2Import,
+    case: &Case,
+    (law, friction, method): (i32, i32, i32),
+    rtol: f64,
+) -> InstanceCS {
     let mut instance = import
         .instantiate_cs("convergence", false, false)
         .expect("instantiate");
@@ -68,6 +74,9 @@ fn instance(import: &Fmi2Import, case: &Case, law: i32, friction: i32, rtol: f64
     instance
         .set_integer(&[vr(import, "frictionLaw")], &[friction])
         .unwrap();
+    instance
+        .set_integer(&[vr(import, "solver.method")], &[method])
+        .unwrap();
     FmiInstance::exit_initialization_mode(&mut instance).expect("exit init");
     instance
 }
@@ -76,11 +85,11 @@ fn instance(import: &Fmi2Import, case: &Case, law: i32, friction: i32, rtol: f64
 fn forces(
     import: &Fmi2Import,
     case: &Case,
-    (law, friction): (i32, i32),
+    choice: (i32, i32, i32),
     rtol: f64,
     h: f64,
 ) -> Vec<[f64; 2]> {
-    let mut instance = instance(import, case, law, friction, rtol);
+    let mut instance = instance(import, case, choice, rtol);
     let vrs = [vr(import, "mesh.left.F"), vr(import, "mesh.right.F")];
     let n = (T_END / h).round() as usize;
     let mut out = Vec::with_capacity(n);
@@ -95,15 +104,21 @@ fn forces(
 
 #[test]
 fn forces_converge_through_contact_loss_for_every_law() {
-    convergence_matrix(1);
+    convergence_matrix(1, 1);
 }
 
 #[test]
 fn forces_converge_through_contact_loss_with_friction() {
-    convergence_matrix(2);
+    convergence_matrix(2, 1);
 }
 
-fn convergence_matrix(friction: i32) {
+/// The exponential method's runs against `dopri5`'s reference (docs/model.md section 9).
+#[test]
+fn forces_converge_through_contact_loss_under_the_exponential_method() {
+    convergence_matrix(1, 2);
+}
+
+fn convergence_matrix(friction: i32, method: i32) {
     let import = import();
     let mut table = String::from(
         "| law | case | 1e-6 s | 1e-5 s | 1e-4 s | 1e-3 s |\n|---|---|---|---|---|---|\n",
@@ -120,13 +135,13 @@ fn convergence_matrix(friction: i32) {
             let reference = forces(
                 &import,
                 &case,
-                (law, friction),
+                (law, friction, 1),
                 DEFAULT_RTOL * 1e-5,
                 STEPS[0],
             );
             let mut row = format!("| {law_name} | {} |", case.name);
             for h in STEPS {
-                let run = forces(&import, &case, (law, friction), DEFAULT_RTOL, h);
+                let run = forces(&import, &case, (law, friction, method), DEFAULT_RTOL, h);
                 let stride = (h / STEPS[0]).round() as usize;
                 let worst = run
                     .iter()
@@ -148,7 +163,9 @@ fn convergence_matrix(friction: i32) {
             table.push('\n');
         }
     }
-    println!("frictionLaw {friction}: largest |F - F_ref| / F_st over 10 ms:\n{table}");
+    println!(
+        "frictionLaw {friction}, solver.method {method}: largest |F - F_ref| / F_st over 10 ms:\n{table}"
+    );
     assert!(
         failures.is_empty(),
         "above {LIMIT} F_st: {failures:?}\n{table}"

@@ -14,6 +14,7 @@ mod fmu3_misuse_unsupported;
 mod fmu3_misuse_values;
 mod fmu_contact;
 mod fmu_dependencies;
+mod fmu_exponential;
 mod fmu_iso6336;
 mod fmu_ldd;
 mod fmu_me_misuse;

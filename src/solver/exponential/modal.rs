@@ -105,11 +105,11 @@ impl<const N: usize> ModalForm<N> {
         }
         let a = DMatrix::from_fn(N, N, |r, c| l[r][c] * scale[c] / scale[r]);
         let eig = a.complex_eigenvalues();
-        let largest = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let largest = eig.iter().map(|z| modulus(*z)).fold(0.0, f64::max);
         if !(largest.is_finite() && largest > 0.0) {
             return Err(ModalError(format!("eigenvalues not finite: {largest}")));
         }
-        let zeros = eig.iter().filter(|z| z.norm() <= ZERO * largest).count();
+        let zeros = eig.iter().filter(|z| modulus(**z) <= ZERO * largest).count();
         let mut columns: Vec<Vec<f64>> = Vec::with_capacity(N);
         let mut blocks = Vec::with_capacity(n);
         let (rigid, springless) = rigid_motions(l, scale, zeros)?;
@@ -130,7 +130,7 @@ impl<const N: usize> ModalForm<N> {
         let mut upper: Vec<Complex<f64>> = eig
             .iter()
             .copied()
-            .filter(|z| z.norm() > ZERO * largest && z.im >= -tol)
+            .filter(|z| modulus(*z) > ZERO * largest && z.im >= -tol)
             .filter(|z| z.im > tol || z.im.abs() <= tol)
             .map(|z| {
                 if z.im.abs() <= tol {
@@ -154,7 +154,7 @@ impl<const N: usize> ModalForm<N> {
         let mut i = 0;
         while i < upper.len() {
             let mut j = i + 1;
-            while j < upper.len() && (upper[j] - upper[i]).norm() <= tol {
+            while j < upper.len() && modulus(upper[j] - upper[i]) <= tol {
                 j += 1;
             }
             let mu = upper[i..j].iter().sum::<Complex<f64>>() / (j - i) as f64;
@@ -258,13 +258,47 @@ fn null_space<const N: usize>(
             row /= norm;
         }
     }
-    let svd = stacked.svd(false, true);
-    let v_t = svd.v_t.expect("V requested");
-    let largest = svd.singular_values.max();
-    (0..n)
-        .filter(|&k| svd.singular_values[k] <= 1e-9 * largest)
-        .map(|k| v_t.row(k).transpose())
-        .collect()
+    // The orthogonal complement of the rows' span: the columns of Q past the rank of
+    // rows^T P = Q R (column pivots, |R_kk| falling). Householder reflections on real
+    // numbers take square roots alone, which are exact on every platform; an SVD's 2 x 2
+    // steps would call the platform's hypot (docs/platforms.md, "The same bits").
+    let qr = stacked.transpose().col_piv_qr();
+    let (q, r) = (qr.q(), qr.r());
+    let largest = r[(0, 0)].abs();
+    let rank = (0..n.min(r.ncols()))
+        .take_while(|&k| r[(k, k)].abs() > 1e-9 * largest)
+        .count();
+    (rank..n).map(|k| q.column(k).into_owned()).collect()
+}
+
+/// |z| by a square root alone (exact everywhere, where `Complex::norm` calls the
+/// platform's hypot).
+fn modulus(z: Complex<f64>) -> f64 {
+    (z.re * z.re + z.im * z.im).sqrt()
+}
+
+/// The columns of `x` made orthonormal by modified Gram-Schmidt, twice (a complex QR's
+/// Householder steps would call the platform's hypot).
+fn orthonormalized(mut x: DMatrix<Complex<f64>>) -> DMatrix<Complex<f64>> {
+    for _ in 0..2 {
+        for c in 0..x.ncols() {
+            for p in 0..c {
+                let dot: Complex<f64> = (0..x.nrows()).map(|r| x[(r, p)].conj() * x[(r, c)]).sum();
+                for r in 0..x.nrows() {
+                    let v = x[(r, p)];
+                    x[(r, c)] -= v * dot;
+                }
+            }
+            let norm = (0..x.nrows())
+                .map(|r| x[(r, c)].re * x[(r, c)].re + x[(r, c)].im * x[(r, c)].im)
+                .sum::<f64>()
+                .sqrt();
+            for r in 0..x.nrows() {
+                x[(r, c)] /= norm;
+            }
+        }
+    }
+    x
 }
 
 /// The rigid motions x (no spring and no damper: a defective double zero each) and the
@@ -332,7 +366,7 @@ fn eigenspace(
         x = lu
             .solve(&x)
             .ok_or_else(|| ModalError(format!("singular shift at {mu}")))?;
-        x = x.qr().q();
+        x = orthonormalized(x);
     }
     let small = x.adjoint() * a * &x;
     let off = (&small - DMatrix::identity(s, s) * mu).norm();
