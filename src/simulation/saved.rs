@@ -15,7 +15,8 @@ const MAGIC: [u8; 8] = *b"DHG-SIM\0";
 /// 6: the integrator's method (0 `dopri5`, 1 the exponential method) before its state.
 const VERSION: u32 = 6;
 
-/// The integrator's part of a saved state.
+/// The integrator's part of a saved state (read once per restore).
+#[allow(clippy::large_enum_variant)]
 enum SavedStepper {
     Dopri5(SolverState<N_STATES>, Option<StepAhead<N_STATES>>),
     Exponential(Vec<u8>),

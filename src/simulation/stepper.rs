@@ -11,6 +11,9 @@ use crate::solver::{Integrator, Settings, Stats};
 
 pub(super) type ExponentialMethod = Exponential<N_STATES, N_READINGS, N_INPUTS>;
 
+// `dopri5`'s integrator stays inline (the default's path unchanged); the exponential
+// method's coefficient sets live on the heap anyway.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub(super) enum Stepper {
     Dopri5(Integrator<N_STATES>),

@@ -7,7 +7,7 @@ use crate::engine::Plan;
 use crate::map;
 use crate::parameters::Case;
 use double_helical_gear::model::{ContactLaw, Geometry, Params, Torques};
-use double_helical_gear::simulation::{Simulation, SolverOptions};
+use double_helical_gear::simulation::{Simulation, SolverMethod, SolverOptions};
 use std::f64::consts::PI;
 
 const PLAN: Plan = Plan {
@@ -16,6 +16,7 @@ const PLAN: Plan = Plan {
     record_periods: 30,
     samples_per_period: 16,
     options: SolverOptions {
+        method: SolverMethod::Dopri5,
         rtol: 1e-7,
         h_max: 0.0,
         max_steps_per_call: 0,

@@ -4,7 +4,7 @@
 use crate::engine::{self, Direction, Plan};
 use crate::parameters;
 use double_helical_gear::model::{Params, Torques};
-use double_helical_gear::simulation::{Simulation, SolverOptions};
+use double_helical_gear::simulation::{Simulation, SolverMethod, SolverOptions};
 use std::f64::consts::PI;
 
 const PLAN: Plan = Plan {
@@ -13,6 +13,7 @@ const PLAN: Plan = Plan {
     record_periods: 30,
     samples_per_period: 16,
     options: SolverOptions {
+        method: SolverMethod::Dopri5,
         rtol: 1e-7,
         h_max: 0.0,
         max_steps_per_call: 0,

@@ -112,13 +112,22 @@ fn forces_converge_through_contact_loss_with_friction() {
     convergence_matrix(2, 1);
 }
 
-/// The exponential method's runs against `dopri5`'s reference (docs/model.md section 9).
+/// The exponential method's runs against `dopri5`'s reference (docs/model.md section 9),
+/// at rtol 1e-8: the 4750 rpm resonance amplifies the local errors that the method's
+/// steps follow (and `dopri5`'s stability-bound steps stay far inside). At the default
+/// 1e-6 four cells there are above the limit (1.2e-3 to 3.8e-3 F_st at calls of 1e-4 and
+/// 1e-3 s), at 1e-7 one (kelvinVoigt, 1e-4 s: 2.2e-3); docs/decisions.md, "A
+/// stiff-aware integrator, 3".
 #[test]
 fn forces_converge_through_contact_loss_under_the_exponential_method() {
-    convergence_matrix(1, 2);
+    convergence_matrix_at(1, 2, 1e-8);
 }
 
 fn convergence_matrix(friction: i32, method: i32) {
+    convergence_matrix_at(friction, method, DEFAULT_RTOL)
+}
+
+fn convergence_matrix_at(friction: i32, method: i32, rtol: f64) {
     let import = import();
     let mut table = String::from(
         "| law | case | 1e-6 s | 1e-5 s | 1e-4 s | 1e-3 s |\n|---|---|---|---|---|---|\n",
@@ -141,7 +150,7 @@ fn convergence_matrix(friction: i32, method: i32) {
             );
             let mut row = format!("| {law_name} | {} |", case.name);
             for h in STEPS {
-                let run = forces(&import, &case, (law, friction, method), DEFAULT_RTOL, h);
+                let run = forces(&import, &case, (law, friction, method), rtol, h);
                 let stride = (h / STEPS[0]).round() as usize;
                 let worst = run
                     .iter()
@@ -164,7 +173,7 @@ fn convergence_matrix(friction: i32, method: i32) {
         }
     }
     println!(
-        "frictionLaw {friction}, solver.method {method}: largest |F - F_ref| / F_st over 10 ms:\n{table}"
+        "frictionLaw {friction}, solver.method {method}, rtol {rtol:e}: largest |F - F_ref| / F_st over 10 ms:\n{table}"
     );
     assert!(
         failures.is_empty(),

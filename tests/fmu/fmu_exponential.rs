@@ -64,8 +64,14 @@ fn fmi3_co_simulation_runs_the_exponential_method() {
     let c = raw.instantiate_cs(Cs::default());
     let method: i64 = 2;
     unsafe {
-        assert_eq!(b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), OK);
-        assert_eq!(b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1), OK);
+        assert_eq!(
+            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!(
+            b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1),
+            OK
+        );
     }
     raw.initialize_from_initialization_mode(c, &[]);
     let got: Vec<u64> = (0..STEPS)
@@ -84,7 +90,10 @@ fn a_method_that_is_not_an_item_is_refused() {
     let b = &raw.binding;
     let c = raw.instantiate_cs(Cs::default());
     unsafe {
-        assert_eq!(b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), OK);
+        assert_eq!(
+            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
     }
     raw.take_log();
     let vr = raw.vr("solver.method");
@@ -100,9 +109,18 @@ fn the_exponential_method_with_friction_is_refused_at_initialization() {
     let c = raw.instantiate_cs(Cs::default());
     let (method, friction): (i64, i64) = (2, 2);
     let status = unsafe {
-        assert_eq!(b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), OK);
-        assert_eq!(b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1), OK);
-        assert_eq!(b.fmi3SetInt64(c, &raw.vr("frictionLaw"), 1, &friction, 1), OK);
+        assert_eq!(
+            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!(
+            b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1),
+            OK
+        );
+        assert_eq!(
+            b.fmi3SetInt64(c, &raw.vr("frictionLaw"), 1, &friction, 1),
+            OK
+        );
         b.fmi3ExitInitializationMode(c)
     };
     assert_eq!(status, ERROR);

@@ -103,6 +103,19 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         Some(gram_norm(&c.gram_quadrature, &d))
     }
 
+    /// Adds the end of a search (a call's end, a crossing) to the history. An end closer
+    /// to the last remembered time than half a natural step takes that entry's place:
+    /// nearly equal times would make the fourth divided difference all round-off.
+    pub(super) fn remember_search_end(&mut self) {
+        if self.history_len > 0 {
+            let last = self.history[self.history_len - 1].0;
+            if self.t - last < 0.5 * self.h {
+                self.history_len -= 1;
+            }
+        }
+        self.remember();
+    }
+
     /// Adds the current time and inputs to the history.
     #[inline(always)]
     pub(super) fn remember(&mut self) {

@@ -109,7 +109,10 @@ impl<const N: usize> ModalForm<N> {
         if !(largest.is_finite() && largest > 0.0) {
             return Err(ModalError(format!("eigenvalues not finite: {largest}")));
         }
-        let zeros = eig.iter().filter(|z| modulus(**z) <= ZERO * largest).count();
+        let zeros = eig
+            .iter()
+            .filter(|z| modulus(**z) <= ZERO * largest)
+            .count();
         let mut columns: Vec<Vec<f64>> = Vec::with_capacity(N);
         let mut blocks = Vec::with_capacity(n);
         let (rigid, springless) = rigid_motions(l, scale, zeros)?;

@@ -121,7 +121,7 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
         self.r = std::array::from_fn(|k| dot(&self.reading[k], &self.q));
         self.t = t;
         sys.inputs(t, &self.r, &mut self.n);
-        self.remember();
+        self.remember_search_end();
         self.stats.input_evals += 1;
         out
     }
