@@ -167,7 +167,7 @@ fn main() {
     // CPU per simulated second of the paper's case under `given` and `iso6336`.
     let mut paper = [None; 3];
     // CPU per simulated second of each case, for the exponential method's ratios.
-    let mut cpu_of = std::collections::HashMap::new();
+    let mut cpu_of: Vec<(&str, f64)> = Vec::new();
     for case in CASES.iter().filter(|c| only.is_empty() || c.name == only) {
         let params = Params {
             speed: case.rpm * PI / 30.0,
@@ -222,7 +222,7 @@ fn main() {
             rtol,
             sim.outputs().mesh[0].deflection
         );
-        cpu_of.insert(case.name, cpu / sim_seconds);
+        cpu_of.push((case.name, cpu / sim_seconds));
         match case.name {
             "paper_5000rpm" => paper[0] = Some((cpu / sim_seconds, s.steps)),
             "paper_5000rpm_iso6336" => paper[1] = Some((cpu / sim_seconds, s.steps)),
@@ -251,7 +251,8 @@ fn main() {
             "paper_5000rpm_fmu_steps_1e-6_exponential",
         ),
     ] {
-        if let (Some(d), Some(e)) = (cpu_of.get(dopri5), cpu_of.get(exp)) {
+        let of = |name: &str| cpu_of.iter().find(|(n, _)| *n == name).map(|(_, c)| *c);
+        if let (Some(d), Some(e)) = (of(dopri5), of(exp)) {
             println!(
                 "{{\"case\":\"exponential_vs_dopri5\",\"dopri5\":\"{dopri5}\",\
                  \"cpu_per_sim_second_dopri5\":{d:.4},\"cpu_per_sim_second_exponential\":{e:.4},\

@@ -274,6 +274,7 @@ impl Simulation {
 /// `dopri5` from the held inputs, modes and spur lines to `t_end` (with
 /// `stop_at_change`: to the first contact change), on the system with the model's
 /// friction compiled in or out (`GearSystem`). Returns the system at the end.
+#[inline(always)]
 fn advance_dopri5<'m>(
     integrator: &mut Integrator<N_STATES>,
     model: &'m GearModel,
