@@ -68,7 +68,13 @@ fn run_nested(
         .arg("--target-dir")
         .arg(build_dir)
         .env("DHG_NESTED_BUILD", "1")
-        .env_remove("CARGO_TARGET_DIR");
+        .env_remove("CARGO_TARGET_DIR")
+        // One codegen unit and fat LTO for every platform's library: with the
+        // exponential method the linux64 library took 1,877,912 B, over the 1.5 MB a
+        // binary may take (docs/decisions.md, "A stiff-aware integrator, 3"). The
+        // arithmetic, and so every result, is the same.
+        .env("CARGO_PROFILE_RELEASE_LTO", "fat")
+        .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1");
     // PROFILE is "release" for every optimised profile and "debug" otherwise.
     if profile == "release" {
         command.arg("--release");

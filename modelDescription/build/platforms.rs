@@ -278,11 +278,8 @@ pub fn cross_command(platform: &Platform, target: &Path) -> Result<Command, Stri
                     "CARGO_ENCODED_RUSTFLAGS",
                     with_flag("-Ctarget-feature=+crt-static"),
                 )
-                // One codegen unit and fat LTO: the DLL (Rust std for Windows is larger)
-                // stays under the 1.5 MB a binary may take (docs/decisions.md,
-                // "Platforms"); the arithmetic, and so every result, is the same.
-                .env("CARGO_PROFILE_RELEASE_LTO", "fat")
-                .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1")
+                // One codegen unit and fat LTO, as every platform's library
+                // (`package::run_nested`).
                 // bindgen (fmi-sys) parses the FMI headers for the target with libclang,
                 // which needs mingw-w64's GCC include folder (stddef.h and friends).
                 .env(

@@ -247,6 +247,16 @@ impl GearModel {
             let big_q = qf0 + qf1 * x4;
             return big_p + s1 * big_q;
         }
+        self.clenshaw_stiffness(s1, c1)
+    }
+
+    /// `contact_line_stiffness` beyond 8 harmonics, out of line and cold: the unrolled
+    /// series inlined in every evaluation of the mesh took some 140 KB of the library
+    /// (docs/decisions.md, "A stiff-aware integrator, 3", "Binary size").
+    #[cold]
+    #[inline(never)]
+    fn clenshaw_stiffness(&self, s1: Pair, c1: Pair) -> Pair {
+        let l = &self.lanes;
         let (u1, u2, v1) = match l.pairs {
             ..=8 => clenshaw::<8>(&l.series, c1),
             _ => clenshaw::<16>(&l.series, c1),

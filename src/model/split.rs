@@ -9,12 +9,14 @@
 use super::mesh::N_SWITCHES;
 use super::modes::Branches;
 use super::trig;
+use super::GearSystem;
 use super::{
     ContactMode, ContactModes, GearModel, ModeChange, TorqueRamp, N_DOF, N_STATES, PINION, ROTATION,
 };
 use crate::pair::Pair;
 use crate::solver::exponential::{Semilinear, Splitting};
 use crate::solver::Event;
+use crate::solver::OdeSystem;
 
 /// Readings: delta_0, delta_1 (without e), their rates, theta_p0, theta_p1, their rates.
 pub const N_READINGS: usize = 8;
@@ -34,6 +36,9 @@ pub struct MeshInputs<'a> {
     /// The mesh's part in L: active spring K_mean and active c_0 of each helix.
     linear_stiffness: Pair,
     linear_damping: Pair,
+    /// The same model as `dopri5`'s system in the same modes, for the whole right-hand
+    /// side (`Semilinear::rhs`) through its one out-of-line copy.
+    whole: GearSystem<'a>,
 }
 
 impl GearModel {
@@ -78,11 +83,11 @@ impl GearModel {
                 active: [0.0; 2],
                 ..self.branches(separated)
             };
-            self.rhs_with::<false, false>(
-                &b,
+            // Through the system's one out-of-line copy of the right-hand side.
+            let torques = TorqueRamp::constant(super::Torques { motor, load });
+            GearSystem::with_branches(self, torques, separated, b).rhs_apart(
                 0.0,
                 &[0.0; N_STATES],
-                Pair::new(motor, load),
                 &mut dy,
             );
             dy
@@ -119,7 +124,14 @@ impl GearModel {
             changes: Vec::new(),
             linear_stiffness: active * spring * Pair::splat(self.coeffs.k_mn),
             linear_damping: active * Pair::splat(self.coeffs.c0),
+            whole: GearSystem::with_modes(self, inputs, modes, self.no_spur_lines()),
         }
+    }
+
+    /// The spur lines the right-hand side takes without friction (they act only through
+    /// it, which the exponential method refuses).
+    fn no_spur_lines(&self) -> [super::SpurLines; 2] {
+        self.spur_lines_of(0.0, &[0.0; N_STATES])
     }
 }
 
@@ -144,13 +156,7 @@ impl MeshInputs<'_> {
                 l.e_a * ce * (l.z_p * dth),
             )
         } else {
-            let (k, e, de) =
-                m.excitations_with(t, || ((l.z_p * th).to_array(), (l.z_p * dth).to_array()));
-            (
-                Pair::from_array(k),
-                Pair::from_array(e),
-                Pair::from_array(de),
-            )
+            excitations_apart(m, t, l.z_p * th, l.z_p * dth)
         };
         let damping = if c.varying_k {
             (l.cm * stiffness).sqrt()
@@ -181,12 +187,25 @@ impl MeshInputs<'_> {
     }
 }
 
+/// The stiffness and the transmission error off the default excitation (the ISO
+/// stiffness, the time phase, no transmission error), out of line: each of the method's
+/// evaluations of the mesh would otherwise carry a copy.
+#[inline(never)]
+fn excitations_apart(m: &GearModel, t: f64, phase: Pair, phase_rate: Pair) -> (Pair, Pair, Pair) {
+    let (k, e, de) = m.excitations_with(t, || (phase.to_array(), phase_rate.to_array()));
+    (
+        Pair::from_array(k),
+        Pair::from_array(e),
+        Pair::from_array(de),
+    )
+}
+
 impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
     const N_EVENTS: usize = N_SWITCHES;
 
     /// The model's own right-hand side in the modes held.
     fn rhs(&self, t: f64, y: &[f64; N_STATES], dy: &mut [f64; N_STATES]) {
-        self.model.rhs_in(self.modes, t, y, self.inputs.at(t), dy);
+        self.whole.rhs_apart(t, y, dy);
     }
 
     /// `GearModel::switching_functions` from the readings.
@@ -218,6 +237,12 @@ impl Semilinear<N_STATES, N_READINGS, N_INPUTS> for MeshInputs<'_> {
             .switched_modes(&mut self.modes, &mut self.changes, t, y, events);
         if changed.is_some() {
             self.branches = self.model.branches(self.modes);
+            self.whole = GearSystem::with_modes(
+                self.model,
+                self.inputs,
+                self.modes,
+                self.model.no_spur_lines(),
+            );
         }
         changed
     }

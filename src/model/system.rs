@@ -72,14 +72,26 @@ impl<'a> GearSystem<'a> {
         modes: ContactModes,
         spur: [SpurLines; 2],
     ) -> Self {
+        let branches = Branches {
+            spur,
+            ..model.branches(modes)
+        };
+        Self::with_branches(model, inputs, modes, branches)
+    }
+
+    /// In `modes` with the branches `branches` given (the semilinear split's system at
+    /// rest, whose meshes carry no force: `GearModel::semilinear`).
+    pub(super) fn with_branches(
+        model: &'a GearModel,
+        inputs: TorqueRamp,
+        modes: ContactModes,
+        branches: Branches,
+    ) -> Self {
         GearSystem {
             model,
             inputs,
             modes,
-            branches: Branches {
-                spur,
-                ..model.branches(modes)
-            },
+            branches,
             changes: Vec::new(),
             work: None,
             last_power: None,

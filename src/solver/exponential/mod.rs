@@ -8,6 +8,7 @@
 
 mod attempt;
 mod coefficients;
+mod eigen;
 mod estimate;
 mod ladder;
 mod modal;

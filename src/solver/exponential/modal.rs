@@ -6,6 +6,7 @@
 //! (0; x)). In these coordinates the flow of L, and every phi function of it, is a 2 x 2
 //! product per block.
 
+use super::eigen::{eigenspace, modulus, rigid_motions};
 use super::phi::{phis, PhiCombination, C64, INV_FACTORIAL, PHIS};
 use nalgebra::{Complex, DMatrix};
 
@@ -127,7 +128,6 @@ impl<const N: usize> ModalForm<N> {
             columns.push(vel);
             blocks.push(Block::Rigid);
         }
-        let ac = a.map(|v| Complex::new(v, 0.0));
         let tol = CLUSTER * largest;
         // Upper half plane and the real axis, the rigid zeros left out.
         let mut upper: Vec<Complex<f64>> = eig
@@ -161,7 +161,7 @@ impl<const N: usize> ModalForm<N> {
                 j += 1;
             }
             let mu = upper[i..j].iter().sum::<Complex<f64>>() / (j - i) as f64;
-            let vectors = eigenspace(&ac, mu, j - i, largest)?;
+            let vectors = eigenspace(&a, mu, j - i, largest)?;
             for v in vectors {
                 if mu.im == 0.0 {
                     reals.push((mu.re, v.iter().map(|z| z.re).collect::<Vec<_>>()));
@@ -197,8 +197,11 @@ impl<const N: usize> ModalForm<N> {
             )));
         }
         let v = DMatrix::from_fn(N, N, |r, c| columns[c][r]);
+        // Through the LU decomposition the equilibrium also uses (`Matrix::try_inverse`
+        // would add its small-size special cases to the library).
         let inv = v
             .clone()
+            .lu()
             .try_inverse()
             .ok_or_else(|| ModalError("the modal basis is singular".into()))?;
         check(&blocks, &a, &v, largest)?;
@@ -227,7 +230,14 @@ fn check(
             b[(2 * k + 1, 2 * k)] = m[2];
             b[(2 * k + 1, 2 * k + 1)] = m[3];
         }
-        let residual = a * v - v * b;
+        // The products by plain sums: nalgebra's for dynamic f64 matrices go through
+        // matrixmultiply, whose kernels use fused operations where the CPU has them.
+        let product = |x: &DMatrix<f64>, y: &DMatrix<f64>| {
+            DMatrix::from_fn(n, n, |r, c| {
+                (0..n).map(|k| x[(r, k)] * y[(k, c)]).sum::<f64>()
+            })
+        };
+        let residual = product(a, v) - product(v, &b);
         for c in 0..n {
             let scale = (a.norm() + largest) * v.column(c).norm();
             let r = residual.column(c).norm();
@@ -240,145 +250,4 @@ fn check(
         }
         Ok(())
     }
-}
-
-/// The null space of the rows `rows` of L (those of the accelerations, restricted to
-/// the positions' columns, or to both halves), x = scale_x xi, each row normalised so
-/// that stiffness and damping rows weigh alike.
-fn null_space<const N: usize>(
-    l: &[[f64; N]; N],
-    scale: &[f64; N],
-    with_damping: bool,
-) -> Vec<nalgebra::DVector<f64>> {
-    let n = N / 2;
-    let blocks = if with_damping { 2 } else { 1 };
-    let mut stacked = DMatrix::from_fn(blocks * n, n, |r, c| {
-        l[n + r % n][c + (r / n) * n] * scale[c]
-    });
-    for mut row in stacked.row_iter_mut() {
-        let norm = row.norm();
-        if norm > 0.0 {
-            row /= norm;
-        }
-    }
-    // The orthogonal complement of the rows' span: the columns of Q past the rank of
-    // rows^T P = Q R (column pivots, |R_kk| falling). Householder reflections on real
-    // numbers take square roots alone, which are exact on every platform; an SVD's 2 x 2
-    // steps would call the platform's hypot (docs/platforms.md, "The same bits").
-    let qr = stacked.transpose().col_piv_qr();
-    let (q, r) = (qr.q(), qr.r());
-    let largest = r[(0, 0)].abs();
-    let rank = (0..n.min(r.ncols()))
-        .take_while(|&k| r[(k, k)].abs() > 1e-9 * largest)
-        .count();
-    (rank..n).map(|k| q.column(k).into_owned()).collect()
-}
-
-/// |z| by a square root alone (exact everywhere, where `Complex::norm` calls the
-/// platform's hypot).
-fn modulus(z: Complex<f64>) -> f64 {
-    (z.re * z.re + z.im * z.im).sqrt()
-}
-
-/// The columns of `x` made orthonormal by modified Gram-Schmidt, twice (a complex QR's
-/// Householder steps would call the platform's hypot).
-fn orthonormalized(mut x: DMatrix<Complex<f64>>) -> DMatrix<Complex<f64>> {
-    for _ in 0..2 {
-        for c in 0..x.ncols() {
-            for p in 0..c {
-                let dot: Complex<f64> = (0..x.nrows()).map(|r| x[(r, p)].conj() * x[(r, c)]).sum();
-                for r in 0..x.nrows() {
-                    let v = x[(r, p)];
-                    x[(r, c)] -= v * dot;
-                }
-            }
-            let norm = (0..x.nrows())
-                .map(|r| x[(r, c)].re * x[(r, c)].re + x[(r, c)].im * x[(r, c)].im)
-                .sum::<f64>()
-                .sqrt();
-            for r in 0..x.nrows() {
-                x[(r, c)] /= norm;
-            }
-        }
-    }
-    x
-}
-
-/// The rigid motions x (no spring and no damper: a defective double zero each) and the
-/// springless ones (a damper but no spring: a simple zero with eigenvector (x; 0)), which
-/// must account for the `zeros` eigenvalues.
-#[allow(clippy::type_complexity)]
-fn rigid_motions<const N: usize>(
-    l: &[[f64; N]; N],
-    scale: &[f64; N],
-    zeros: usize,
-) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>), ModalError> {
-    if zeros == 0 {
-        return Ok((Vec::new(), Vec::new()));
-    }
-    let rigid = null_space(l, scale, true);
-    let mut springless = Vec::new();
-    // The springless directions: K's null space orthogonal to the rigid motions'.
-    let mut basis = rigid.clone();
-    for x in null_space(l, scale, false) {
-        let mut x = x;
-        for b in &basis {
-            x -= b * b.dot(&x);
-        }
-        if x.norm() > 1e-6 {
-            x /= x.norm();
-            basis.push(x.clone());
-            springless.push(x);
-        }
-    }
-    if 2 * rigid.len() + springless.len() != zeros {
-        return Err(ModalError(format!(
-            "{zeros} zero eigenvalues but {} rigid and {} springless motions",
-            rigid.len(),
-            springless.len()
-        )));
-    }
-    let unscaled = |x: &nalgebra::DVector<f64>| -> Vec<f64> {
-        x.iter().zip(scale).map(|(x, s)| x * s).collect()
-    };
-    Ok((
-        rigid.iter().map(unscaled).collect(),
-        springless.iter().map(unscaled).collect(),
-    ))
-}
-
-/// An orthonormal basis of the eigenspace of `a` at `mu` of dimension `s`, by inverse
-/// iteration on a block of `s` vectors; each column an eigenvector.
-fn eigenspace(
-    a: &DMatrix<Complex<f64>>,
-    mu: Complex<f64>,
-    s: usize,
-    largest: f64,
-) -> Result<Vec<Vec<Complex<f64>>>, ModalError> {
-    let n = a.nrows();
-    let shift = mu + Complex::new(1e-10, 1e-10) * largest;
-    let lu = (a - DMatrix::identity(n, n) * shift).lu();
-    // Start vectors spread over every coordinate, different per column.
-    let mut x = DMatrix::from_fn(n, s, |r, c| {
-        Complex::new(
-            1.0 + ((r * 7 + c * 13) % 11) as f64 / 11.0,
-            (r + c) as f64 / n as f64,
-        )
-    });
-    for _ in 0..3 {
-        x = lu
-            .solve(&x)
-            .ok_or_else(|| ModalError(format!("singular shift at {mu}")))?;
-        x = orthonormalized(x);
-    }
-    let small = x.adjoint() * a * &x;
-    let off = (&small - DMatrix::identity(s, s) * mu).norm();
-    if off.is_nan() || off > 1e-7 * largest {
-        return Err(ModalError(format!(
-            "eigenvalue {mu} of multiplicity {s} is not semisimple (|S - mu I| = {off:.1e})"
-        )));
-    }
-    Ok((0..s)
-        .map(|c| x.column(c).iter().copied().collect())
-        .collect())
 }
