@@ -63,11 +63,8 @@ fn fmi3_co_simulation_runs_the_exponential_method() {
     let b = &raw.binding;
     let c = raw.instantiate_cs(Cs::default());
     let method: i64 = 2;
+    raw.enter_initialization(c);
     unsafe {
-        assert_eq!(
-            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-            OK
-        );
         assert_eq!(
             b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1),
             OK
@@ -89,12 +86,7 @@ fn a_method_that_is_not_an_item_is_refused() {
     let raw = Raw3::new();
     let b = &raw.binding;
     let c = raw.instantiate_cs(Cs::default());
-    unsafe {
-        assert_eq!(
-            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-            OK
-        );
-    }
+    raw.enter_initialization(c);
     raw.take_log();
     let vr = raw.vr("solver.method");
     let m = "fmi3SetInt64: solver.method = 3: not one of 1 (dopri5), 2 (exponential)";
@@ -108,11 +100,8 @@ fn the_exponential_method_with_friction_is_refused_at_initialization() {
     let b = &raw.binding;
     let c = raw.instantiate_cs(Cs::default());
     let (method, friction): (i64, i64) = (2, 2);
+    raw.enter_initialization(c);
     let status = unsafe {
-        assert_eq!(
-            b.fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-            OK
-        );
         assert_eq!(
             b.fmi3SetInt64(c, &raw.vr("solver.method"), 1, &method, 1),
             OK

@@ -231,6 +231,15 @@ impl Raw3 {
         c
     }
 
+    /// Into initialization mode (start time 0, no tolerance, no stop time).
+    pub fn enter_initialization(&self, c: raw::fmi3Instance) {
+        let status = unsafe {
+            self.binding
+                .fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
+        };
+        assert_eq!(status, OK, "{:?}", self.take_log());
+    }
+
     /// Through initialization (start time 0) with `reals` set in initialization mode.
     pub fn initialize(&self, c: raw::fmi3Instance, reals: &[(&str, f64)]) {
         let b = &self.binding;

@@ -146,12 +146,9 @@ impl<const N: usize, const K: usize, const M: usize> Exponential<N, K, M> {
             rhs_evals: c[7],
         };
         r.finish("the exponential method's state")?;
-        let finite = next.t.is_finite()
-            && next.h.is_finite()
-            && next.h >= 0.0
-            && next.q.iter().chain(&next.r).all(|v| v.is_finite());
-        if !finite {
-            return Err("the exponential method's state has non-finite values".into());
+        // `Reader::f64` refuses non-finite values; a step size must also not be negative.
+        if next.h < 0.0 {
+            return Err(format!("the step size {} is negative", next.h));
         }
         // The cache of coefficient sets stays: they depend on the step size alone.
         *self = next;
